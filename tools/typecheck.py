@@ -1,10 +1,11 @@
-"""Type-check the installed namespace with mypy: devices strict and clean, engine and console basic.
+"""Type-check the installed namespace with mypy: devices strict and clean, engine strict, console basic.
 
 mypy names modules after folders, and the checkout's folders (engine/, console/, ...) install as
 ``domepilot.engine`` etc.; so the check runs on a temporary tree of links that has the installed
-layout. ``devices`` must be clean under ``--strict``. ``engine`` and ``console`` are checked with
-mypy's defaults against the error counts in tools/mypy-baseline.toml: more errors than the
-baseline fail, fewer ask for the baseline to be lowered (the counts only go down).
+layout. ``devices`` must be clean under ``--strict``. ``engine`` is checked with ``--strict``: the
+parts named in ``engine_clean`` of tools/mypy-baseline.toml must have no errors, the rest is held to
+the ``engine`` count there. ``console`` is checked with mypy's defaults against its count. More
+errors than a count fail, fewer ask for the count to be lowered (the counts only go down).
 
 Run: ``./dev typecheck`` (or ``.venv/bin/python tools/typecheck.py``).
 """
@@ -43,6 +44,23 @@ def _mypy(cwd: Path, package: str, strict: bool) -> list[str]:
     return [line for line in out.splitlines() if own.match(line)]
 
 
+def _in_clean_part(line: str, clean: list[str]) -> bool:
+    """Whether an error line lies in one of the engine parts (``path``, ``dome.py``) that must be clean."""
+    where = line.removeprefix("domepilot/engine/").split(":", 1)[0]
+    return any(where == part or where.startswith(part.rstrip("/") + "/") for part in clean)
+
+
+def _against(name: str, errors: list[str], allowed: int) -> int:
+    print(f"mypy {name}: {len(errors)} errors (baseline {allowed})")
+    if len(errors) > allowed:
+        print("\n".join(errors))
+        print(f"{name} has new type errors: fix them (the baseline only goes down)")
+        return 1
+    if len(errors) < allowed:
+        print(f"  fewer than the baseline: lower it in {BASELINE.relative_to(ROOT)}")
+    return 0
+
+
 def main() -> int:
     baseline = tomllib.loads(BASELINE.read_text(encoding="utf-8"))
     status = 0
@@ -53,16 +71,16 @@ def main() -> int:
         if strict_errors:
             print("\n".join(strict_errors))
             status = 1
-        for package in ("engine", "console"):
-            errors = _mypy(cwd, package, strict=False)
-            allowed = int(baseline[package])
-            print(f"mypy domepilot.{package}: {len(errors)} errors (baseline {allowed})")
-            if len(errors) > allowed:
-                print("\n".join(errors))
-                print(f"domepilot.{package} has new type errors: fix them (the baseline only goes down)")
-                status = 1
-            elif len(errors) < allowed:
-                print(f"  fewer than the baseline: set {package} = {len(errors)} in {BASELINE.relative_to(ROOT)}")
+        clean = [str(part) for part in baseline.get("engine_clean", [])]
+        engine = _mypy(cwd, "engine", strict=True)
+        in_clean = [line for line in engine if _in_clean_part(line, clean)]
+        print(f"mypy --strict domepilot.engine ({', '.join(clean) or 'no part yet'}): {len(in_clean)} errors (must be 0)")
+        if in_clean:
+            print("\n".join(in_clean))
+            status = 1
+        rest = [line for line in engine if not _in_clean_part(line, clean)]
+        status |= _against("--strict domepilot.engine (the rest)", rest, int(baseline["engine"]))
+        status |= _against("domepilot.console", _mypy(cwd, "console", strict=False), int(baseline["console"]))
     return status
 
 
