@@ -9,9 +9,13 @@ traversal (GO, PAUSE eased, CONTINUE), reports and hand-over treat it as any pla
 is not there.
 
 Replay is anchor-relative: each sample keeps its offset from its anchor node (ICRF axes, m), so
-the recording follows its anchor at the show's simulation time. Between samples the offset is
-interpolated linearly and the rotation by slerp; the recording's own time (``t_s``) is the
-replay time.
+the recording follows its anchor at the show's simulation time. The replay passes through every
+sample exactly; between samples the offset follows a cubic spline (SciPy's ``CubicSpline``) and
+the rotation a rotation spline (``RotationSpline``), both with continuous velocity and
+acceleration. OpenSpace itself interpolates linearly and by slerp: at 60 samples a second the two
+differ by little, but a 10 fps recording replayed linearly turns its view in steps ten times a
+second, which a dome audience sees as judder and the path report as angular accelerations many
+times the recorded motion's. The recording's own time (``t_s``) is the replay time.
 """
 
 from __future__ import annotations
@@ -19,7 +23,8 @@ from __future__ import annotations
 from pathlib import Path as FilePath
 
 import numpy as np
-from scipy.spatial.transform import Rotation, Slerp
+from scipy.interpolate import CubicSpline
+from scipy.spatial.transform import Rotation, RotationSpline
 
 from domepilot.engine.camera import Pose, rotation_from_wxyz
 from domepilot.engine.formats.errors import FormatError
@@ -123,7 +128,8 @@ class RecordedSegment:
         self.speed = _Speed(self.t, self.offsets)
         idx = scene.relevant
         self.bodies = (idx.positions_m, idx.radii_m, None)
-        self._slerp = Slerp(self.t, rotations) if len(self.t) > 1 else None
+        self._offset_spline = CubicSpline(self.t, self.offsets, axis=0) if len(self.t) > 1 else None
+        self._rotation_spline = RotationSpline(self.t, rotations) if len(self.t) > 1 else None
         self.comfort: dict = {}
 
     @property
@@ -136,15 +142,24 @@ class RecordedSegment:
 
     def _state(self, t_local_s: np.ndarray):
         t = np.clip(np.atleast_1d(np.asarray(t_local_s, float)), 0.0, self.duration_s)
-        if self._slerp is None:
+        if self._offset_spline is None or self._rotation_spline is None:
             n = len(t)
             return (np.tile(self.offsets[0], (n, 1)), Rotation.from_quat(np.tile(self.rotations[0].as_quat(), (n, 1))),
                     np.zeros(n))
         k = np.clip(np.searchsorted(self.t, t, side="right") - 1, 0, len(self.t) - 2)
         w = ((t - self.t[k]) / np.maximum(self.t[k + 1] - self.t[k], 1e-300))[:, None]
-        offset = self.offsets[k] * (1.0 - w) + self.offsets[k + 1] * w
+        # At a sample's own time the sample itself, bit for bit (the splines round at the 1e-16 level).
+        sample = np.where(t == self.t[k + 1], k + 1, k)
+        at = t == self.t[sample]
+        offset = np.where(at[:, None], self.offsets[sample], self._offset_spline(t))
+        rot = self._rotation_spline(t)
+        if at.any():
+            q = rot.as_quat()
+            q[at] = self.rotations[sample[at]].as_quat()
+            rot = Rotation.from_quat(q)
+        # The travelled distance (for the report's fractions) between samples: along the chords.
         distance = self.cumulative_m[k] * (1.0 - w[:, 0]) + self.cumulative_m[k + 1] * w[:, 0]
-        return offset, self._slerp(t), distance
+        return offset, rot, distance
 
     def evaluate_one(self, t_local_s: float):
         offset, rot, distance = self._state(np.array([float(t_local_s)]))

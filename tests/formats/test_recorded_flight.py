@@ -20,7 +20,7 @@ DATA = Path(__file__).parent / "data"
 
 
 @pytest.mark.parametrize("name", ["flight.osrectxt", "flight.csv", "flight.json"])
-def test_replay_lands_on_the_recorded_samples(track, scene, tmp_path, name):
+def test_replay_lands_on_the_recorded_samples(flight, track, scene, tmp_path, name):
     out = tmp_path / name
     (write_recording if name.endswith("osrectxt") else write_track)(track, out, scene)
     rec = read_any_track(out, scene)
@@ -30,12 +30,31 @@ def test_replay_lands_on_the_recorded_samples(track, scene, tmp_path, name):
     err = np.linalg.norm(s.position - track.position_m, axis=1) / np.linalg.norm(track.anchor_offsets(scene), axis=1)
     assert err.max() < 1e-9
     assert (s.rotations.inv() * track.rotations).magnitude().max() < 1e-9
-    # Between samples: linear offsets, slerped rotations (the midpoint of two samples).
-    mid = 0.5 * (track.t_s[3] + track.t_s[4])
-    p = path.pose(mid)
+    # Between samples: splines through the samples, nearer the flight that was recorded than the
+    # chords (OpenSpace's linear replay) are, with the velocity continuous at the samples.
+    mids = 0.5 * (track.t_s[1:] + track.t_s[:-1])
+    got = path.sample(mids).position
     off = track.anchor_offsets(scene)
-    want = 0.5 * (off[3] + off[4]) + scene.position(p.anchor)
-    assert np.linalg.norm(p.position - want) < 1e-6 * np.linalg.norm(off[3])
+    chord = 0.5 * (off[1:] + off[:-1]) + scene.position(track.anchor[0])
+    truth = flight.sample(mids).position
+    spline_err = np.linalg.norm(got - truth, axis=1)
+    chord_err = np.linalg.norm(chord - truth, axis=1)
+    assert spline_err.max() < 0.2 * chord_err.max()
+    h = 1e-4
+    for t in track.t_s[2:-2:3]:
+        before = (path.pose(t).position - path.pose(t - h).position) / h
+        after = (path.pose(t + h).position - path.pose(t).position) / h
+        assert np.linalg.norm(after - before) < 1e-3 * np.linalg.norm(before)
+
+
+def test_a_sparse_recording_reports_the_motion_it_recorded(flight, scene):
+    """A 10 fps recording of a planned flight: `check`'s figures (the path report at 60 fps over
+    the replay) are those of the flight itself, not peaks from kinks between samples."""
+    planned = flight.quality()
+    for fps in (60, 10):
+        replay = recorded_path(CameraTrack.from_path(flight, fps=fps), scene).quality()
+        for key in ("max_angular_speed_deg_s", "max_angular_accel_deg_s2"):
+            assert replay[key] == pytest.approx(planned[key], rel=0.05), (fps, key)
 
 
 def test_anchor_runs_meet_without_a_gap(track, scene):
