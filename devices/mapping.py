@@ -46,6 +46,7 @@ from domepilot.devices import hidusages as U
 from domepilot.devices.commands import CommandKind, state_problem
 from domepilot.devices.errors import MappingError
 from domepilot.limits import MAX_STOP_S
+from domepilot.values import is_real
 
 _TOP_KEYS = {"name", "description", "inputs", "lamps", "can"}
 _CAN_KEYS = {"heartbeat_id", "heartbeat_timeout_s", "edge", "state_id", "states"}
@@ -417,7 +418,7 @@ def _can_settings(raw: Any, source: str) -> CANSettings:
         return value
 
     timeout = raw.get("heartbeat_timeout_s", 1.0)
-    if not isinstance(timeout, (int, float)) or isinstance(timeout, bool) or not 0 < timeout <= MAX_STOP_S:
+    if not is_real(timeout) or not 0 < timeout <= MAX_STOP_S:
         raise MappingError(f"{source}: key 'can.heartbeat_timeout_s': expected seconds > 0 "
                            f"(at most {MAX_STOP_S:g}), got {timeout!r}")
     edge = raw.get("edge", False)

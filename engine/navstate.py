@@ -19,7 +19,6 @@ lower-case keys, ``{"x":..,"y":..,"z":..}`` vectors, ``"version": 1``, and a tim
 
 from __future__ import annotations
 
-import math
 import re
 from dataclasses import dataclass
 from pathlib import Path
@@ -33,6 +32,7 @@ from domepilot.engine.camera import Pose, look_at_rotation, normalize
 from domepilot.engine.errors import EngineError, NavigationStateError
 from domepilot.engine.galactic import ICRF_TO_GALACTIC_ROTATION, WORLD_UP_ICRF
 from domepilot.engine.timeutil import parse_time, to_iso
+from domepilot.values import is_real
 
 ROOT_FRAME = "Root"
 # No camera is farther from its anchor than the observable universe is wide (radius about
@@ -77,7 +77,7 @@ def _vector(value: Any, where: str) -> np.ndarray:
 
 
 def _angle(value: Any, where: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+    if not is_real(value):
         raise NavigationStateError(f"{where}: expected a finite number of radians, got {value!r}")
     return float(value)
 

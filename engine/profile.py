@@ -13,6 +13,7 @@ from pathlib import Path
 
 from domepilot import limits as _limits
 from domepilot.engine.errors import ProfileError
+from domepilot.values import is_real
 
 # The one list of projection names (the renderer, the CLI and profile files use it).
 PROJECTIONS = ("fisheye", "perspective", "equirectangular")
@@ -134,7 +135,7 @@ def _check(path: Path, key: str, value, kind: str):
         if not isinstance(value, str):
             raise ProfileError(f"{path}: key {key!r}: expected a string, got {value!r}")
         return value
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+    if not is_real(value):
         raise ProfileError(f"{path}: key {key!r}: expected a number, got {value!r}")
     if value < 0 or (value == 0 and key not in ("tilt_deg", "max_roll_rate_deg_s", "clearance_radius_factor",
                                                 "size_change_min_diameter_deg")):
@@ -163,7 +164,7 @@ def _check_projector_key(path: Path, key: str, value):
         if not isinstance(value, bool):
             raise ProfileError(f"{path}: key {key!r}: expected true or false, got {value!r}")
         return value
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+    if not is_real(value):
         raise ProfileError(f"{path}: key {key!r}: expected a number, got {value!r}")
     if key in ("frame_width_px", "frame_height_px"):
         if not isinstance(value, int) or not 8 <= value <= MAX_IMAGE_PX:

@@ -20,7 +20,6 @@ Nothing in the file is executed; every value is checked and errors name the file
 
 from __future__ import annotations
 
-import math
 from pathlib import Path
 from typing import Any
 
@@ -30,6 +29,7 @@ from domepilot.engine.motion import Fixed, Kepler, SurfaceSite, radec_vector_m
 from domepilot.engine.node import KINDS, Node
 from domepilot.engine.timeutil import parse_time
 from domepilot.limits import MAX_DISTANCE_M, MAX_PERIOD_S, MIN_PERIOD_S
+from domepilot.values import is_real, is_vec3
 
 _NODE_KEYS = {"id", "name", "parent", "kind", "tags", "radius_m", "color_rgb", "position_m",
               "ra_deg", "dec_deg", "distance_m", "orbit", "surface"}
@@ -74,7 +74,7 @@ def _number(p, i, nid, table: dict, key: str, *, positive=False, default=None,
             return default
         raise _err(p, i, key, "is required", nid)
     v = table[key]
-    if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+    if not is_real(v):
         raise _err(p, i, key, f"expected a finite number, got {v!r}", nid)
     if positive and v <= 0:
         raise _err(p, i, key, f"must be positive, got {v!r}", nid)
@@ -129,9 +129,7 @@ def _node(p: Path, i: int, entry: Any, known: set[str], scene) -> Node:
 def _placement(p, i, nid, entry, how, parent, scene):
     if how == "position_m":
         v = entry["position_m"]
-        finite = all(isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x) for x in v) \
-            if isinstance(v, list) else False
-        if not (isinstance(v, list) and len(v) == 3 and finite):
+        if not (isinstance(v, list) and is_vec3(v)):
             raise _err(p, i, "position_m", f"expected three finite numbers (m), got {v!r}", nid)
         if max(abs(x) for x in v) > MAX_DISTANCE_M:
             raise _err(p, i, "position_m", f"each at most {MAX_DISTANCE_M:g} m in magnitude, got {v!r}", nid)

@@ -46,6 +46,7 @@ from domepilot.console.errors import ShowFileError
 from domepilot.engine.formats.text import read_utf8
 from domepilot.limits import CRON_HORIZON_DAYS, MAX_EVERY_MIN, MAX_SCHEDULE_DELAY_S
 from domepilot.userfile import load_toml
+from domepilot.values import is_real
 
 DAY_NAMES: tuple[str, ...] = ("mon", "tue", "wed", "thu", "fri", "sat", "sun")
 _TOP_KEYS = {"timezone", "late_start_s", "auto_go_s", "idle", "quiet", "show", "operator"}
@@ -406,7 +407,7 @@ def _number(raw: dict[str, Any], name: str, f: str, where: str | None, *,
             raise ShowFileError(f, "required", key=key)
         return default
     v = raw[name]
-    if isinstance(v, bool) or not isinstance(v, (int, float)) or v != v:
+    if not is_real(v):
         raise ShowFileError(f, f"expected a number, got {v!r}", key=key)
     if v < minimum:
         raise ShowFileError(f, f"must be at least {minimum:g}, got {v!r}", key=key)

@@ -31,6 +31,7 @@ from domepilot.devices.commands import CommandKind
 from domepilot.engine.formats.text import read_utf8
 from domepilot.limits import MAX_IMAGE_PX
 from domepilot.userfile import load_toml
+from domepilot.values import is_real
 
 _WHAT = ("key", "command", "drag", "wheel")
 _KEYS = {"at_s", "shift", *_WHAT}
@@ -79,7 +80,7 @@ def _step(raw: object, file: str, i: int) -> ScriptStep:
     if len(what) != 1:
         raise bad(f"give exactly one of {', '.join(_WHAT)}" + (f" (got {', '.join(what)})" if what else ""))
     at_s = raw.get("at_s")
-    if isinstance(at_s, bool) or not isinstance(at_s, (int, float)) or not at_s >= 0:
+    if not is_real(at_s) or at_s < 0:
         raise bad(f"at_s must be a number of seconds >= 0, got {at_s!r}", "at_s")
     shift = raw.get("shift", False)
     if not isinstance(shift, bool):
@@ -100,7 +101,7 @@ def _step(raw: object, file: str, i: int) -> ScriptStep:
             raise bad(str(exc), "command") from None
     if kind == "drag":
         if not (isinstance(value, list) and len(value) == 2
-                and all(isinstance(v, (int, float)) and not isinstance(v, bool) and abs(v) <= MAX_IMAGE_PX
+                and all(is_real(v) and abs(v) <= MAX_IMAGE_PX
                         for v in value)):
             raise bad(f"drag must be [right_px, down_px], each at most {MAX_IMAGE_PX} px, got {value!r}", "drag")
         return ScriptStep(float(at_s), drag_px=(float(value[0]), float(value[1])))

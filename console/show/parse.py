@@ -9,7 +9,6 @@ Scene-dependent checks (do the targets exist, can each flight be planned) are in
 from __future__ import annotations
 
 import difflib
-import math
 import re
 import unicodedata
 from dataclasses import replace
@@ -25,6 +24,7 @@ from domepilot.engine.navstate import MAX_DISTANCE_M
 from domepilot.engine.path.spec import MAX_FLIGHT_S, MAX_STOP_S
 from domepilot.limits import MAX_EASE_S, MAX_TIME_RATE, MIN_OFFSET_M, MIN_TIME_STEP_S
 from domepilot.userfile import load_toml
+from domepilot.values import is_real, is_vec3
 
 SHOW_KEYS = ("title", "description", "profile", "curve", "time", "time_rate", "start", "start_state",
              "default_stop", "go_lockout_s", "pause_ease_s", "blackout_fade_s", "cue")
@@ -79,10 +79,6 @@ def _printable(text: str) -> str:
     return repr(text)[1:-1] if _has_control(text) else text
 
 
-def _is_number(x: Any) -> bool:
-    return not isinstance(x, bool) and isinstance(x, (int, float)) and math.isfinite(x)
-
-
 class _Parser:
     def __init__(self, text: str, path: Path) -> None:
         self.path = path
@@ -125,7 +121,7 @@ class _Parser:
 
     def number(self, value: Any, cue: int | None, key: str, what: str, *, positive: bool = False,
                non_negative: bool = False, maximum: float | None = None, minimum: float | None = None) -> float:
-        ok = _is_number(value) and not (positive and value <= 0) and not (non_negative and value < 0)
+        ok = is_real(value) and not (positive and value <= 0) and not (non_negative and value < 0)
         if not ok:
             raise self.error(f"must be {what}, got {value!r}", cue, key)
         if minimum is not None and value < minimum:
@@ -384,7 +380,7 @@ class _Parser:
                                             maximum=MAX_DISTANCE_M)
             if "position_m" in w:
                 pos = w["position_m"]
-                if (not isinstance(pos, list) or len(pos) != 3 or not all(_is_number(x) for x in pos)
+                if (not isinstance(pos, list) or not is_vec3(pos)
                         or max(abs(x) for x in pos) < MIN_OFFSET_M or max(abs(x) for x in pos) > MAX_DISTANCE_M):
                     raise self.error(f"must be three numbers (m from the target's centre, world axes), "
                                      f"not all zero (at least {MIN_OFFSET_M:g} m), each at most "

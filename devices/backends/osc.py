@@ -42,6 +42,7 @@ from domepilot.devices.cuefollow import StandbyCue
 from domepilot.devices.errors import BackendUnavailableError, DeviceLostError, DeviceNotFoundError
 from domepilot.devices.mapping import Mapping
 from domepilot.devices.urls import ControllerURL
+from domepilot.values import is_real
 
 try:
     from pythonosc import osc_message_builder, osc_packet
@@ -195,8 +196,7 @@ class OSCController(Controller):
         if address in (f"{PREFIX}/subscribe", f"{PREFIX}/unsubscribe"):
             self._subscription(address.endswith("/subscribe"), params, source)
             return []
-        if params and isinstance(params[0], (int, float)) and not isinstance(params[0], bool) \
-                and params[0] == 0:
+        if params and is_real(params[0]) and params[0] == 0:
             return []  # a button's release
         name = f"osc:{address}"
         cue = _CUE_START.match(address)

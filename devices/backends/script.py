@@ -31,6 +31,7 @@ from domepilot.devices.mapping import Mapping, canonical_input
 from domepilot.devices.urls import ControllerURL
 from domepilot.limits import MAX_STOP_S
 from domepilot.userfile import load_json, load_toml, read_text
+from domepilot.values import is_real
 
 _KEYS = {"at_s", "on_state", "after_s", "cue", "times", "command", "input"}
 
@@ -63,7 +64,7 @@ def _entry(raw: Any, where: str) -> tuple[float | None, StateRule | None, str]:
 
     def number(key: str, default: float) -> float:
         value = raw.get(key, default)
-        if not isinstance(value, (int, float)) or isinstance(value, bool) or not 0 <= value <= MAX_STOP_S:
+        if not is_real(value) or not 0 <= value <= MAX_STOP_S:
             raise RecordingError(f"{where}: {key!r} must be seconds >= 0 (at most {MAX_STOP_S:g}), "
                                  f"got {value!r}")
         return float(value)

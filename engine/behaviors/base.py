@@ -26,6 +26,7 @@ from domepilot.engine.camera import Pose
 from domepilot.engine.ephemeris import clamp_to_range
 from domepilot.engine.errors import BehaviorParamError
 from domepilot.limits import MAX_EASE_S, MAX_PERIOD_S, MIN_TIME_STEP_S
+from domepilot.values import is_real, is_vec3
 
 # Peak of d/dx smootherstep(x): the ramp's rate of change peaks at 15/8 of its mean.
 SMOOTHERSTEP_PEAK_SLOPE = 15.0 / 8.0
@@ -257,12 +258,11 @@ def _check(spec: Param, value: Any, where: str) -> Any:
                 raise BehaviorParamError(f"{where}: expected one of {', '.join(spec.choices)} or three "
                                          f"numbers (world ICRF axes), got {value!r}")
             return value
-        if (isinstance(value, (list, tuple)) and len(value) == 3
-                and all(_is_number(x) for x in value) and any(x != 0 for x in value)):
+        if is_vec3(value) and any(x != 0 for x in value):
             return tuple(float(x) for x in value)
         raise BehaviorParamError(f"{where}: expected one of {', '.join(spec.choices)} or three numbers "
                                  f"(not all zero), got {value!r}")
-    if not _is_number(value):
+    if not is_real(value):
         raise BehaviorParamError(f"{where}: expected a number, got {value!r}")
     v = float(value)
     if spec.positive and v <= 0:
@@ -272,10 +272,6 @@ def _check(spec: Param, value: Any, where: str) -> Any:
     if spec.max_value is not None and v > spec.max_value:
         raise BehaviorParamError(f"{where}: must be at most {spec.max_value:g}, got {value!r}")
     return v
-
-
-def _is_number(x: Any) -> bool:
-    return not isinstance(x, bool) and isinstance(x, (int, float)) and math.isfinite(x)
 
 
 EASE_PARAM = Param("number", DEFAULT_EASE_S, "ease-in and ease-out time, s", min_value=0.0,

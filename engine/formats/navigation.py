@@ -23,6 +23,7 @@ from domepilot.engine.formats.text import read_utf8
 from domepilot.engine.navstate import MAX_DISTANCE_M, NavigationState
 from domepilot.limits import MAX_NESTING_DEPTH
 from domepilot.userfile import check_tree, json_int
+from domepilot.values import is_real
 
 _MAX_PATH_CHARS = 4096
 _JSON_KEY = re.compile(r'\s*\{\s*"')
@@ -120,7 +121,7 @@ def read_camera_start(path_or_text: str | os.PathLike, scene=None) -> Navigation
             height = data.fields.get("height")
             if height is None:
                 return data.anchor
-            if isinstance(height, bool) or not isinstance(height, (int, float)):
+            if not is_real(height):
                 raise FormatError(f"{source}: camera.height: expected a number of metres, got {height!r}")
             if scene is None:
                 raise FormatError(f"{source}: a goToNode camera with a height needs the scene "

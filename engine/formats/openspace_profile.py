@@ -31,6 +31,7 @@ import numpy as np
 
 from domepilot.engine.formats.errors import FormatError
 from domepilot.engine.navstate import NavigationState
+from domepilot.values import is_real
 
 CAMERA_TYPES = ("setNavigationState", "goToGeo", "goToNode")
 
@@ -65,7 +66,7 @@ def _num(fields: dict, key: str, where: str, default: Any = ...) -> float | None
             raise FormatError(f"{where}: missing key {key!r}")
         return default
     v = fields[key]
-    if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+    if not is_real(v):
         raise FormatError(f"{where}.{key}: expected a number, got {v!r}")
     return float(v)
 

@@ -13,7 +13,6 @@ kind of message.
 from __future__ import annotations
 
 import difflib
-import math
 from dataclasses import dataclass, field
 from enum import Enum
 from pathlib import Path
@@ -24,6 +23,7 @@ import numpy as np
 from domepilot import limits as _limits
 from domepilot.engine.errors import NavigationStateError, SpecError
 from domepilot.engine.navstate import MAX_DISTANCE_M
+from domepilot.values import ValueProblem, is_vec3, real
 
 INSTRUCTION_KEYS = ("TargetType", "Target", "Height", "Position", "NavigationState", "Duration",
                     "PathType", "UseTargetUpDirection", "Stop", "Waypoints", "StartState")
@@ -102,18 +102,10 @@ MAX_STOP_S = _limits.MAX_STOP_S       # a timed stop: at most the longest show t
 
 def _number(value: Any, where: str, what: str, *, positive: bool = False,
             non_negative: bool = False, maximum: float | None = None, minimum: float | None = None) -> float:
-    ok = not isinstance(value, bool) and isinstance(value, (int, float)) and math.isfinite(value)
-    if ok and positive and value <= 0:
-        ok = False
-    if ok and non_negative and value < 0:
-        ok = False
-    if not ok:
-        raise SpecError(f"{where}: must be {what}, got {value!r}")
-    if maximum is not None and value > maximum:
-        raise SpecError(f"{where}: must be at most {maximum:g}, got {value!r}")
-    if minimum is not None and value < minimum:
-        raise SpecError(f"{where}: must be at least {minimum:g}, got {value!r}")
-    return float(value)
+    try:
+        return real(value, what, positive=positive, non_negative=non_negative, minimum=minimum, maximum=maximum)
+    except ValueProblem as exc:
+        raise SpecError(f"{where}: {exc.detail}") from exc
 
 
 def _navigation_state(value: Any, where: str):
@@ -210,9 +202,7 @@ def parse_instruction(data: Any, index: int, source: str, stop_at_targets: bool 
                                      maximum=MAX_DISTANCE_M)
         if "Position" in data:
             pos = data["Position"]
-            if (not isinstance(pos, (list, tuple)) or len(pos) != 3
-                    or any(isinstance(x, bool) or not isinstance(x, (int, float)) or not math.isfinite(x)
-                           for x in pos)):
+            if not is_vec3(pos):
                 raise SpecError(f"{where}.Position: must be three finite numbers (m, relative to the "
                                 f"target node), got {pos!r}")
             p = np.array(pos, dtype=float)

@@ -9,6 +9,7 @@ from typing import Any
 from domepilot.engine.errors import RenderSettingsError
 from domepilot.engine.profile import PROJECTIONS
 from domepilot.engine.render.projections import ProjectorFrame, default_face_px
+from domepilot.values import is_real
 
 _DEFAULT_FOV_DEG = {"fisheye": 180.0, "perspective": 60.0, "equirectangular": 360.0}
 
@@ -94,8 +95,7 @@ class RenderSettings:
         width, height = self.frame_px
         for key, limit in (("circle_x_px", width), ("circle_y_px", height)):
             value = getattr(self, key)
-            if value is not None and not (isinstance(value, (int, float)) and not isinstance(value, bool)
-                                          and 0.0 <= value <= limit):
+            if value is not None and not (is_real(value) and 0.0 <= value <= limit):
                 raise RenderSettingsError(f"{where}: {key} must be a number 0..{limit} (inside the "
                                           f"frame), got {value!r}")
         if not (isinstance(self.rotation_deg, (int, float)) and math.isfinite(self.rotation_deg)
