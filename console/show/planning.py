@@ -41,18 +41,16 @@ def plan_cue(cue: Cue, scene, start: Pose, profile: Any, default_curve: str | No
     report says so and the preflight (``check``) fails it.
     """
     from domepilot.engine.path import create_path
+    from domepilot.engine.path.build import share_duration
 
     if cue.recording is not None:
         return _plan_recorded(cue, scene, start, profile, default_curve, last_only)
     spec = cue.path_spec(last_only=last_only)
     path = create_path(spec, scene, start=start, profile=profile, curve=default_curve,
                        allow_collision=True)
-    if (cue.duration_s is not None and not last_only and len(spec["Instructions"]) > 1):
-        total = sum(s.duration_s for s in path.segments)
-        for ins, seg in zip(spec["Instructions"], path.segments):
-            ins["Duration"] = cue.duration_s * seg.duration_s / total
-        path = create_path(spec, scene, start=start, profile=profile, curve=default_curve,
-                       allow_collision=True)
+    if cue.duration_s is not None and not last_only and len(path.segments) > 1:
+        # The segments keep their geometry; only their motions are retimed to the shares.
+        path = share_duration(path, cue.duration_s)
     return path
 
 

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
@@ -278,3 +279,29 @@ def solve_comfort_duration(seg, prof) -> None:
     if seg.duration_s != default_t:
         seg.comfort = {"solved_duration_s": seg.duration_s, "default_duration_s": default_t,
                        "capped": seg.duration_s >= cap}
+
+
+def share_duration(path: Path, total_s: float) -> Path:
+    """``path`` with its segments' motions retimed to last ``total_s`` seconds together, each in
+    proportion to its planned duration; the geometry stays as it is.
+
+    The segments are those of ``path`` (retimed in place; use the returned path). Each becomes
+    what ``create_path`` builds for an instruction with that ``Duration``: an explicit duration,
+    no comfort solve, so the path is the same, bit for bit, as planning the spec again with the
+    shares written into it.
+    """
+    planned_s = [seg.duration_s for seg in path.segments]
+    whole_s = sum(planned_s)
+    return retime(path, [total_s * d / whole_s for d in planned_s])
+
+
+def retime(path: Path, durations_s: Sequence[float]) -> Path:
+    """``path`` with segment ``i``'s motion retimed to ``durations_s[i]`` seconds (explicit
+    durations, as if the spec gave them; the segments are retimed in place)."""
+    if len(durations_s) != len(path.segments):
+        raise ValueError(f"{len(durations_s)} durations for {len(path.segments)} segments")
+    for seg, duration_s in zip(path.segments, durations_s):
+        seg.set_duration(duration_s)
+        seg.explicit_duration = True
+        seg.comfort = {}        # a given duration is not solved for comfort
+    return Path(path.segments, path.scene, path.profile, path.start_jump)
