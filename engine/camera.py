@@ -11,7 +11,11 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from collections.abc import Sequence
+from typing import Any
+
 import numpy as np
+import numpy.typing as npt
 from scipy.spatial.transform import Rotation, Slerp
 
 LOCAL_FORWARD = np.array([0.0, 0.0, -1.0])
@@ -27,7 +31,8 @@ def normalize(v: np.ndarray) -> np.ndarray:
     v = np.asarray(v, dtype=float)
     # Component-wise sums: the same bits for one vector as for a stack (einsum's order varies).
     n = np.sqrt(v[..., 0] * v[..., 0] + v[..., 1] * v[..., 1] + v[..., 2] * v[..., 2])[..., None]
-    return np.divide(v, n, out=np.zeros_like(v), where=n > 0)
+    unit: npt.NDArray[np.float64] = np.divide(v, n, out=np.zeros_like(v), where=n > 0)
+    return unit
 
 
 def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -44,7 +49,8 @@ def dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """Dot product of 3-vectors along the last axis (same bits for one vector as for a stack)."""
     a = np.asarray(a, dtype=float)
     b = np.asarray(b, dtype=float)
-    return a[..., 0] * b[..., 0] + a[..., 1] * b[..., 1] + a[..., 2] * b[..., 2]
+    out: npt.NDArray[np.float64] = a[..., 0] * b[..., 0] + a[..., 1] * b[..., 1] + a[..., 2] * b[..., 2]
+    return out
 
 
 def any_perpendicular(v: np.ndarray) -> np.ndarray:
@@ -85,7 +91,8 @@ def _unit3(x: float, y: float, z: float) -> tuple[float, float, float, float]:
     return 0.0, 0.0, 0.0, n
 
 
-def look_at_quat(forward, up) -> tuple[float, float, float, float]:
+def look_at_quat(forward: npt.NDArray[np.float64] | Sequence[float],
+                 up: npt.NDArray[np.float64] | Sequence[float]) -> tuple[float, float, float, float]:
     """Quaternion ``(x, y, z, w)`` of :func:`look_at_rotation` for one ``forward`` and ``up``.
 
     Python floats through the same operations as the vectorised function and as scipy's
@@ -123,7 +130,7 @@ def look_at_quat(forward, up) -> tuple[float, float, float, float]:
     return q[0] / n, q[1] / n, q[2] / n, q[3] / n
 
 
-def rotation_from_unit_xyzw(q) -> Rotation:
+def rotation_from_unit_xyzw(q: npt.ArrayLike) -> Rotation:
     """Rotation from an already unit quaternion ``(x, y, z, w)``, kept as it is (no renormalising,
     which can change the last bit)."""
     return Rotation(np.array(q, dtype=float).reshape(-1, 4) if np.ndim(q) > 1 else np.array(q, dtype=float),
@@ -145,12 +152,14 @@ def rotation_from_wxyz(q: np.ndarray) -> Rotation:
 
 def forward_of(rot: Rotation) -> np.ndarray:
     """World view direction(s): the image of local -Z."""
-    return rot.apply(LOCAL_FORWARD)
+    out: npt.NDArray[np.float64] = rot.apply(LOCAL_FORWARD)
+    return out
 
 
 def up_of(rot: Rotation) -> np.ndarray:
     """World up vector(s): the image of local +Y."""
-    return rot.apply(LOCAL_UP)
+    out: npt.NDArray[np.float64] = rot.apply(LOCAL_UP)
+    return out
 
 
 def remove_roll(rot: Rotation, reference_up: np.ndarray) -> Rotation:
@@ -174,7 +183,8 @@ def angle_between(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     b = normalize(b)
     c = cross(a, b)
     # Component-wise norm: the same bits for one pair as for a stack.
-    return np.arctan2(np.sqrt(dot(c, c)), dot(a, b))
+    angle: npt.NDArray[np.float64] = np.arctan2(np.sqrt(dot(c, c)), dot(a, b))
+    return angle
 
 
 class Oriented:
@@ -213,7 +223,7 @@ class Pose(Oriented):
         """Rotation as ``(w, x, y, z)``, camera -> world."""
         return quat_wxyz(self.rotation)
 
-    def to_json(self) -> dict:
+    def to_json(self) -> dict[str, Any]:
         """The pose in the interfaces document's JSON shape (metres, world frame)."""
         return {
             "position": [float(x) for x in self.position],

@@ -9,10 +9,16 @@ pre-filter (segment-to-centre distance against radius + buffer).
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
+import numpy.typing as npt
 from scipy.spatial import cKDTree
+
+if TYPE_CHECKING:  # only the type: the index holds the scene's nodes
+    from domepilot.engine.node import Node
 
 # Upper bound on the balls that cover one segment per radius group.
 _MAX_PIECES = 256
@@ -33,17 +39,18 @@ def point_segment_distance(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.nd
     denom = float(np.dot(ab, ab))
     ap = p - a
     u = np.clip(ap @ ab / denom, 0.0, 1.0) if denom > 0 else np.zeros(len(p))
-    return np.linalg.norm(ap - u[:, None] * ab, axis=1)
+    out: npt.NDArray[np.float64] = np.linalg.norm(ap - u[:, None] * ab, axis=1)
+    return out
 
 
 class RelevantIndex:
     """Bodies (centre, radius) with fast segment, point and nearest-surface queries.
 
-    ``nodes`` is any sequence of objects; ``positions_m`` (n, 3) and ``radii_m`` (n,) are the
+    ``nodes`` are the bodies' scene nodes; ``positions_m`` (n, 3) and ``radii_m`` (n,) are the
     bodies' centres (world, m) and bounding-sphere radii (m) at one instant.
     """
 
-    def __init__(self, nodes, positions_m: np.ndarray, radii_m: np.ndarray) -> None:
+    def __init__(self, nodes: Iterable[Node], positions_m: np.ndarray, radii_m: np.ndarray) -> None:
         self.nodes = tuple(nodes)
         self.positions_m = np.asarray(positions_m, dtype=float).reshape(-1, 3)
         self.radii_m = np.asarray(radii_m, dtype=float).reshape(-1)

@@ -17,6 +17,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+import numpy.typing as npt
+
+from domepilot.engine.spatial import RelevantIndex
 
 _MAX_DEPTH = 60
 _REL_TOL = 1e-3          # stop subdividing when eps < this fraction of the body's required clearance
@@ -38,14 +41,15 @@ def _segment_distances(c: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarra
     denom = float(ab @ ab)
     ac = c - a
     u = np.clip(ac @ ab / denom, 0.0, 1.0) if denom > 0 else np.zeros(len(c))
-    return np.linalg.norm(ac - u[:, None] * ab, axis=1)
+    out: npt.NDArray[np.float64] = np.linalg.norm(ac - u[:, None] * ab, axis=1)
+    return out
 
 
-def required_clearance_m(index, factor: float, start_m: np.ndarray, end_m: np.ndarray) -> np.ndarray:
+def required_clearance_m(index: RelevantIndex, factor: float, start_m: np.ndarray, end_m: np.ndarray) -> np.ndarray:
     """Required clearance per body (m): ``factor`` radii, but at most half of the clearance the
     segment's own ends have (a camera that starts 10 m above Mars must be allowed to be there)."""
     r = index.radii_m
-    required = factor * r
+    required: npt.NDArray[np.float64] = factor * r
     if not len(r) or factor <= 0.0:
         return required
     # Only bodies whose surface lies within 2 x factor x radius of an end get less than
@@ -60,7 +64,7 @@ def required_clearance_m(index, factor: float, start_m: np.ndarray, end_m: np.nd
     return required
 
 
-def ends_inside(index, start_m: np.ndarray, end_m: np.ndarray) -> np.ndarray:
+def ends_inside(index: RelevantIndex, start_m: np.ndarray, end_m: np.ndarray) -> np.ndarray:
     """Mask (n,) of the bodies of ``index`` that either end point (world m) lies strictly inside:
     the ``skip`` of :func:`spline_check` (nothing can be done about such a body)."""
     inside = np.zeros(len(index), dtype=bool)
@@ -78,7 +82,8 @@ def _chord_distances(points: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.nda
     ac = points - a[:, None, :]
     u = np.einsum("ikj,ij->ik", ac, ab) / np.where(denom > 0, denom, 1.0)[:, None]
     u = np.where(denom[:, None] > 0, np.clip(u, 0.0, 1.0), 0.0)
-    return np.linalg.norm(ac - u[..., None] * ab[:, None, :], axis=2)
+    out: npt.NDArray[np.float64] = np.linalg.norm(ac - u[..., None] * ab[:, None, :], axis=2)
+    return out
 
 
 def _split_all(ctrl: np.ndarray) -> np.ndarray:
@@ -94,7 +99,7 @@ def _split_all(ctrl: np.ndarray) -> np.ndarray:
     return np.stack([left, right], axis=1).reshape(-1, 4, 3)
 
 
-def piece_check(index, ctrl: np.ndarray, required_m: np.ndarray, piece: int = 0,
+def piece_check(index: RelevantIndex, ctrl: np.ndarray, required_m: np.ndarray, piece: int = 0,
                 skip: np.ndarray | None = None) -> tuple[Violation | None, float, int]:
     """(worst violation or None, proved lower bound of the clearance over checked bodies, body).
 
@@ -158,7 +163,7 @@ def piece_check(index, ctrl: np.ndarray, required_m: np.ndarray, piece: int = 0,
     return worst, best_lower, best_body
 
 
-def spline_check(index, controls_world: np.ndarray, required_m: np.ndarray,
+def spline_check(index: RelevantIndex, controls_world: np.ndarray, required_m: np.ndarray,
                  skip: np.ndarray | None = None) -> tuple[list[Violation], float, int]:
     """Check every piece (k, 4, 3); (violations, proved lower bound of clearance, its body).
 
@@ -178,7 +183,7 @@ def spline_check(index, controls_world: np.ndarray, required_m: np.ndarray,
     ctrl = np.asarray(controls_world, float)
     eps_piece = _chord_distances(ctrl[:, 1:3], ctrl[:, 0], ctrl[:, 3]).max(axis=1)     # (k,)
     grow = float(np.max(required_m)) if len(required_m) else 0.0
-    checked: dict[int, tuple] = {}
+    checked: dict[int, tuple[Violation | None, float, int]] = {}
     stack = [(0, k)]
     while stack:
         i, j = stack.pop()

@@ -9,8 +9,12 @@ anchor-relative offsets for camera-relative drawing.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
+
+if TYPE_CHECKING:  # the path module draws itself with this one
+    from domepilot.engine.path.path import Path
 
 VIEW_LINE_FRACTION = 0.1
 
@@ -27,7 +31,7 @@ class DebugGeometry:
     control_points_m: list[np.ndarray]     # per segment, (k, 3)
     knot_masks: list[np.ndarray]           # per segment, which control points the curve passes
 
-    def to_json(self) -> dict:
+    def to_json(self) -> dict[str, Any]:
         return {"frame": "ICRF", "units": "m", "t": self.t_s.tolist(),
                 "positions": self.positions_m.tolist(), "view_lines": self.view_lines_m.tolist(),
                 "anchors": self.anchors, "offsets": self.offsets_m.tolist(),
@@ -35,7 +39,7 @@ class DebugGeometry:
                 "knots": [k.tolist() for k in self.knot_masks]}
 
 
-def debug_geometry(path, n: int = 200) -> DebugGeometry:
+def debug_geometry(path: Path, n: int = 200) -> DebugGeometry:
     """See the module docstring."""
     if n < 2:
         raise ValueError(f"debug geometry needs at least 2 samples, got {n}")

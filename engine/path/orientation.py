@@ -20,12 +20,15 @@ from abc import ABC, abstractmethod
 from bisect import bisect_right
 from dataclasses import dataclass
 from functools import cached_property
+from typing import TypeVar
 
 import numpy as np
-from scipy.spatial.transform import Rotation, Slerp
+import numpy.typing as npt
+from scipy.spatial.transform import Rotation, RotationSpline, Slerp
 
 from domepilot.engine.camera import (
     angle_between,
+    any_perpendicular,
     cross,
     dot,
     forward_of,
@@ -38,15 +41,18 @@ from domepilot.engine.camera import (
 
 Vec3 = tuple[float, float, float]
 Quat = tuple[float, float, float, float]
+FloatArray = npt.NDArray[np.float64]
+_Phi = TypeVar("_Phi", np.float64, FloatArray)
 
 # Where the reference up of roll removal already reproduces the end rotation, keep it constant.
 _SAME_ROLL_RAD = 1e-9
 
 
-def smootherstep(x: np.ndarray) -> np.ndarray:
+def smootherstep(x: npt.ArrayLike) -> FloatArray:
     """C2 ease 0 -> 1 on [0, 1] (clamped outside)."""
-    x = np.clip(np.asarray(x, dtype=float), 0.0, 1.0)
-    return x * x * x * (x * (6.0 * x - 15.0) + 10.0)
+    c = np.clip(np.asarray(x, dtype=np.float64), 0.0, 1.0)
+    out: FloatArray = c * c * c * (c * (6.0 * c - 15.0) + 10.0)
+    return out
 
 
 def _smootherstep_one(x: float) -> float:
@@ -79,14 +85,15 @@ def _unit3(v: Vec3) -> Vec3:
     return (0.0, 0.0, 0.0)
 
 
-def _vec3(v) -> Vec3:
+def _vec3(v: npt.NDArray[np.float64] | Vec3 | list[float]) -> Vec3:
     return (float(v[0]), float(v[1]), float(v[2]))
 
 
-def held_weight(f: np.ndarray, hold: float) -> np.ndarray:
+def held_weight(f: npt.ArrayLike, hold: float) -> FloatArray:
     """Interpolation weight: 0 for f <= hold, 1 for f >= 1 - hold, smootherstep between."""
     if hold <= 0.0:
-        return np.clip(np.asarray(f, dtype=float), 0.0, 1.0)
+        clipped: FloatArray = np.clip(np.asarray(f, dtype=np.float64), 0.0, 1.0)
+        return clipped
     return smootherstep((np.asarray(f, dtype=float) - hold) / (1.0 - 2.0 * hold))
 
 
@@ -126,11 +133,11 @@ class ReferenceUp:
         axis = cross(self.start_up, self.end_up)
         angle = float(angle_between(self.start_up, self.end_up))
         if np.linalg.norm(axis) < 1e-12:
-            from domepilot.engine.camera import any_perpendicular
             axis = any_perpendicular(self.start_up)
         axis = normalize(axis)
         w = held_weight(f, self.hold)
-        return Rotation.from_rotvec(np.outer(w * angle, axis)).apply(self.start_up)
+        up: FloatArray = Rotation.from_rotvec(np.outer(w * angle, axis)).apply(self.start_up)
+        return up
 
 
 class OrientationModel(ABC):
@@ -177,14 +184,15 @@ class SlerpOrientation(OrientationModel):
     def _reference(self) -> ReferenceUp:
         return ReferenceUp.between(self.r_start, self.r_end, self.hold, self.start_up, self.end_up)
 
-    def rotation(self, f, offsets_m=None, frame=None) -> Rotation:
+    def rotation(self, f: npt.ArrayLike, offsets_m: np.ndarray | None = None,
+                 frame: np.ndarray | None = None) -> Rotation:
         f = np.atleast_1d(np.asarray(f, dtype=float))
         rot = self._slerp(np.clip(held_weight(f, self.hold), 0.0, 1.0))
         if not self.roll_removal:
             return rot
         return look_at_rotation(forward_of(rot), self._reference.at(f))
 
-    def rotation_one(self, f, offset_m=None, frame=None) -> Quat:
+    def rotation_one(self, f: float, offset_m: Vec3 | None = None, frame: int | None = None) -> Quat:
         f = float(f)
         rot = self._slerp(np.array([min(max(_held_weight_one(f, self.hold), 0.0), 1.0)]))
         if not self.roll_removal:
@@ -220,19 +228,20 @@ class AimOrientation(OrientationModel):
         w = smootherstep((f - b[k]) / (b[k + 1] - b[k]))[:, None]
         a = np.where(frame[:, None] == 0, self.aims[0][k], self.aims[1][k])
         c = np.where(frame[:, None] == 0, self.aims[0][k + 1], self.aims[1][k + 1])
-        return a + w * (c - a)
+        out: FloatArray = a + w * (c - a)
+        return out
 
     @cached_property
     def _reference(self) -> ReferenceUp:
         return ReferenceUp.between(self.r_start, self.r_end, 0.0, self.start_up, self.end_up)
 
     @cached_property
-    def _tables(self):
+    def _tables(self) -> tuple[list[float], tuple[list[Vec3], list[Vec3]]]:
         """Breaks and aim points as Python floats, for :meth:`rotation_one`."""
         return ([float(x) for x in self.breaks],
                 ([_vec3(p) for p in self.aims[0]], [_vec3(p) for p in self.aims[1]]))
 
-    def rotation(self, f, offsets_m, frame) -> Rotation:
+    def rotation(self, f: npt.ArrayLike, offsets_m: np.ndarray, frame: np.ndarray) -> Rotation:
         f = np.atleast_1d(np.asarray(f, dtype=float))
         frame = np.broadcast_to(np.asarray(frame, dtype=int), f.shape)
         forward = self.aim_points(f, frame) - np.asarray(offsets_m, dtype=float).reshape(-1, 3)
@@ -242,7 +251,7 @@ class AimOrientation(OrientationModel):
             up = up_of(slerp(self.r_start, self.r_end, f))
         return look_at_rotation(forward, up)
 
-    def rotation_one(self, f, offset_m, frame) -> Quat:
+    def rotation_one(self, f: float, offset_m: Vec3, frame: int) -> Quat:
         if not self.roll_removal:
             return super().rotation_one(f, offset_m, frame)
         f = float(f)
@@ -252,7 +261,8 @@ class AimOrientation(OrientationModel):
         w = _smootherstep_one((fc - b[k]) / (b[k + 1] - b[k]))
         pts = aims[0] if frame == 0 else aims[1]
         a, c = pts[k], pts[k + 1]
-        fwd = tuple(a[i] + w * (c[i] - a[i]) - float(offset_m[i]) for i in range(3))
+        fwd = (a[0] + w * (c[0] - a[0]) - float(offset_m[0]), a[1] + w * (c[1] - a[1]) - float(offset_m[1]),
+               a[2] + w * (c[2] - a[2]) - float(offset_m[2]))
         return look_at_quat(fwd, self._reference.at_one(f))
 
 
@@ -318,17 +328,17 @@ class ComfortOrientation(OrientationModel):
         self._centre_rad: np.ndarray | None = None
         self._twist_taus: np.ndarray | None = None    # twist (rad) of the up about the view
         self._twist_rad: np.ndarray | None = None     # axis against the level horizon
-        self._slerp = None
+        self._slerp: Slerp | None = None
 
-    def _up(self, tau: np.ndarray) -> np.ndarray:
+    def _up(self, tau: FloatArray) -> FloatArray:
         if self.roll_removal:
             return self.reference.at(tau)
         if self._slerp is None:
-            from scipy.spatial.transform import Slerp
             self._slerp = Slerp([0.0, 1.0], Rotation.concatenate([self.r_start, self.r_end]))
         return up_of(self._slerp(np.clip(tau, 0.0, 1.0)))
 
-    def _looks(self, offsets_m, frame):
+    def _looks(self, offsets_m: npt.ArrayLike,
+               frame: np.ndarray) -> tuple[FloatArray, FloatArray | tuple[FloatArray, FloatArray]]:
         p = np.asarray(offsets_m, dtype=float).reshape(-1, 3)
         start_node = np.where(frame[:, None] == 0, 0.0, -self.delta)
         end_node = np.where(frame[:, None] == 0, self.delta, 0.0)
@@ -375,12 +385,14 @@ class ComfortOrientation(OrientationModel):
             return up
         return twist_up(up, fwd, np.interp(tau, taus, rad))
 
-    def _centre(self, tau: np.ndarray):
-        if self._centre_taus is None:
+    def _centre(self, tau: FloatArray) -> float | FloatArray:
+        if self._centre_taus is None or self._centre_rad is None:
             return self.switch_centre
-        return np.interp(tau, self._centre_taus, self._centre_rad)
+        centre: FloatArray = np.interp(tau, self._centre_taus, self._centre_rad)
+        return centre
 
-    def _phases(self, tau, offsets_m, frame):
+    def _phases(self, tau: npt.ArrayLike, offsets_m: npt.ArrayLike,
+                frame: npt.ArrayLike) -> tuple[FloatArray, FloatArray, FloatArray, tuple[FloatArray, FloatArray]]:
         """The leave-phase and arrive-phase directions a, b (n, 3), the up reference and its basis."""
         tau = np.atleast_1d(np.asarray(tau, dtype=float))
         frame = np.broadcast_to(np.asarray(frame, dtype=int), tau.shape)
@@ -408,7 +420,7 @@ class ComfortOrientation(OrientationModel):
         w = smootherstep((tau - SWITCH_START) / (SWITCH_END - SWITCH_START))
         return _turn(a, b, w, up, self._helper, self._centre(tau), basis)
 
-    def rotation(self, f, offsets_m, frame) -> Rotation:
+    def rotation(self, f: npt.ArrayLike, offsets_m: np.ndarray, frame: np.ndarray) -> Rotation:
         tau = np.atleast_1d(np.asarray(f, dtype=float))
         fwd = self.forward(tau, offsets_m, frame)
         if not self.roll_removal:
@@ -416,14 +428,15 @@ class ComfortOrientation(OrientationModel):
         return look_at_rotation(fwd, self._twisted_up(tau, fwd))
 
     @cached_property
-    def _constants(self):
+    def _constants(self) -> tuple[Vec3, Vec3, Vec3, Vec3]:
         return _vec3(self.delta), _vec3(self.f0), _vec3(self.f1), _vec3(self._helper)
 
     @cached_property
     def _big_3(self) -> Vec3:
+        assert self.end_big is not None   # read only where there is a big body
         return _vec3(self.end_big)
 
-    def rotation_one(self, f, offset_m, frame) -> Quat:
+    def rotation_one(self, f: float, offset_m: Vec3, frame: int) -> Quat:
         """:meth:`rotation` at one time fraction in Python floats: the same operations in the
         same order (numpy's ufuncs for the transcendental functions, whose bits differ from the
         math module's), so the same bits."""
@@ -448,7 +461,7 @@ class ComfortOrientation(OrientationModel):
         b = _turn_one(look_e, f1, _smootherstep_one((tau - 1.0 + self.arrive) / self.arrive), up, 0.0,
                       basis)
         w = _smootherstep_one((tau - SWITCH_START) / (SWITCH_END - SWITCH_START))
-        centre = (self.switch_centre if self._centre_taus is None
+        centre = (self.switch_centre if self._centre_taus is None or self._centre_rad is None
                   else float(np.interp(tau, self._centre_taus, self._centre_rad)))
         fwd = _turn_one(a, b, w, up, centre, basis)
         taus, rad = self._twist_taus, self._twist_rad
@@ -460,7 +473,8 @@ class ComfortOrientation(OrientationModel):
 def _pole_weight(fwd: np.ndarray, up: np.ndarray) -> np.ndarray:
     """1 within ``POLE_FULL_DEG`` of either pole of ``up``, 0 beyond ``POLE_FREE_DEG`` (C2 between)."""
     off_pole = np.degrees(np.arccos(np.clip(np.abs(dot(fwd, up)), 0.0, 1.0)))
-    return 1.0 - smootherstep((off_pole - POLE_FULL_DEG) / (POLE_FREE_DEG - POLE_FULL_DEG))
+    weight: FloatArray = 1.0 - smootherstep((off_pole - POLE_FULL_DEG) / (POLE_FREE_DEG - POLE_FULL_DEG))
+    return weight
 
 
 def pole_twist(taus: np.ndarray, fwd: np.ndarray, up: np.ndarray) -> tuple[np.ndarray | None, np.ndarray | None]:
@@ -495,7 +509,7 @@ def pole_twist(taus: np.ndarray, fwd: np.ndarray, up: np.ndarray) -> tuple[np.nd
     return np.asarray(taus, float), twist
 
 
-def _reduced(phi):
+def _reduced(phi: _Phi) -> _Phi:
     """``phi`` (rad) less whole turns: exactly 0 for a whole number of turns (2 pi k)."""
     return phi - 2.0 * np.pi * np.round(phi / (2.0 * np.pi))
 
@@ -507,7 +521,8 @@ def twist_up(up: np.ndarray, fwd: np.ndarray, phi: np.ndarray) -> np.ndarray:
     sn = np.sin(phi)[:, None]
     k = dot(fwd, up)[:, None]
     turned = up * c + cross(fwd, up) * sn + fwd * (k * (1.0 - c))
-    return np.where((phi == 0.0)[:, None], up, turned)
+    out: FloatArray = np.where((phi == 0.0)[:, None], up, turned)
+    return out
 
 
 def _twist_up_one(up: Vec3, fwd: Vec3, phi: float) -> Vec3:
@@ -523,7 +538,7 @@ def _twist_up_one(up: Vec3, fwd: Vec3, phi: float) -> Vec3:
             up[2] * c + fxu[2] * sn + fwd[2] * (k * (1.0 - c)))
 
 
-def _turn_one(a: Vec3, b: Vec3, w: float, up: Vec3, centre: float, basis) -> Vec3:
+def _turn_one(a: Vec3, b: Vec3, w: float, up: Vec3, centre: float, basis: tuple[Vec3, Vec3]) -> Vec3:
     """:func:`_turn` for one pair of directions in Python floats (the same bits)."""
     e1, e2 = basis
     az_a = float(np.arctan2(_dot3(a, e2), _dot3(a, e1)))
@@ -535,11 +550,13 @@ def _turn_one(a: Vec3, b: Vec3, w: float, up: Vec3, centre: float, basis) -> Vec
     az = az_a + w * float(_wrap(az_b - az_a, centre))
     el = el_a + w * (el_b - el_a)
     c, ca, sa, se = float(np.cos(el)), float(np.cos(az)), float(np.sin(az)), float(np.sin(el))
-    level = tuple(c * (ca * e1[i] + sa * e2[i]) + se * up[i] for i in range(3))
+    level = (c * (ca * e1[0] + sa * e2[0]) + se * up[0], c * (ca * e1[1] + sa * e2[1]) + se * up[1],
+             c * (ca * e1[2] + sa * e2[2]) + se * up[2])
     if g >= 1.0:
         return level
     gc = _great_circle_one(a, b, w)
-    return _unit3(tuple(g * level[i] + (1.0 - g) * gc[i] for i in range(3)))
+    return _unit3((g * level[0] + (1.0 - g) * gc[0], g * level[1] + (1.0 - g) * gc[1],
+                   g * level[2] + (1.0 - g) * gc[2]))
 
 
 def _great_circle_one(a: Vec3, b: Vec3, w: float) -> Vec3:
@@ -552,18 +569,17 @@ def _great_circle_one(a: Vec3, b: Vec3, w: float) -> Vec3:
         ka, kb = 1.0 - w, w
     else:
         ka, kb = float(np.sin((1.0 - w) * omega)) / sin_o, float(np.sin(w * omega)) / sin_o
-    return _unit3(tuple(ka * a[i] + kb * b[i] for i in range(3)))
+    return _unit3((ka * a[0] + kb * b[0], ka * a[1] + kb * b[1], ka * a[2] + kb * b[2]))
 
 
 def _helper_axis(up: np.ndarray) -> np.ndarray:
-    from domepilot.engine.camera import any_perpendicular
-
     return any_perpendicular(up)
 
 
-def _wrap(x: np.ndarray, centre: float) -> np.ndarray:
+def _wrap(x: npt.ArrayLike, centre: float | FloatArray) -> FloatArray:
     """``x`` (rad) moved by whole turns into [centre - pi, centre + pi)."""
-    return (np.asarray(x) - centre + np.pi) % (2.0 * np.pi) - np.pi + centre
+    out: FloatArray = (np.asarray(x, dtype=np.float64) - centre + np.pi) % (2.0 * np.pi) - np.pi + centre
+    return out
 
 
 # Within this cosine of elevation (15 degrees of the pole) the level pan blends into a great circle:
@@ -577,14 +593,16 @@ def _basis(up: np.ndarray, helper: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return e1, cross(up, e1)
 
 
-def _az_el(v: np.ndarray, up: np.ndarray, helper: np.ndarray, basis=None) -> tuple[np.ndarray, np.ndarray]:
+def _az_el(v: np.ndarray, up: np.ndarray, helper: np.ndarray,
+           basis: tuple[FloatArray, FloatArray] | None = None) -> tuple[FloatArray, FloatArray]:
     """Azimuth about ``up`` (from ``helper`` projected) and elevation (rad) of unit vectors (n, 3)."""
     e1, e2 = _basis(up, helper) if basis is None else basis
     z = np.clip(dot(v, up), -1.0, 1.0)
     return np.arctan2(dot(v, e2), dot(v, e1)), np.arcsin(z)
 
 
-def _turn(a, b, w, up, helper, centre: float, basis=None) -> np.ndarray:
+def _turn(a: FloatArray, b: FloatArray, w: FloatArray, up: FloatArray, helper: FloatArray,
+          centre: float | FloatArray, basis: tuple[FloatArray, FloatArray] | None = None) -> FloatArray:
     """Directions a fraction ``w`` from ``a`` to ``b``: azimuth and elevation interpolated, the
     azimuth difference taken in the window around ``centre`` (rad)."""
     up = np.broadcast_to(up, a.shape)
@@ -604,7 +622,8 @@ def _turn(a, b, w, up, helper, centre: float, basis=None) -> np.ndarray:
     # Per instant (not per batch): where g is 1 the level pan stands as it is, so an instant
     # gives the same bits alone as among others.
     blended = normalize(g[:, None] * level + (1.0 - g[:, None]) * great_circle(a, b, w))
-    return np.where((g >= 1.0)[:, None], level, blended)
+    out: FloatArray = np.where((g >= 1.0)[:, None], level, blended)
+    return out
 
 
 def great_circle(a: np.ndarray, b: np.ndarray, w: np.ndarray) -> np.ndarray:
@@ -636,12 +655,11 @@ class SplineOrientation(OrientationModel):
 
     def set_times(self, taus: np.ndarray) -> None:
         """Time fractions (strictly increasing, 0 ... 1) at which the waypoints' rotations are met."""
-        from scipy.spatial.transform import RotationSpline
-
         self.times = np.asarray(taus, float)
         self.spline = RotationSpline(self.times, self.rotations)
 
-    def rotation(self, f, offsets_m=None, frame=None) -> Rotation:
+    def rotation(self, f: npt.ArrayLike, offsets_m: np.ndarray | None = None,
+                 frame: np.ndarray | None = None) -> Rotation:
         tau = np.clip(np.atleast_1d(np.asarray(f, dtype=float)), 0.0, 1.0)
         rot = self.spline(tau)
         if not self.roll_removal:

@@ -10,16 +10,19 @@ from __future__ import annotations
 
 from bisect import bisect_right
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
+import numpy.typing as npt
 from scipy.spatial.transform import Rotation
 
 from domepilot.engine.camera import Pose, forward_of, quat_wxyz, rotation_from_unit_xyzw, up_of
+from domepilot.engine.path.debug import DebugGeometry, debug_geometry
 from domepilot.engine.path.segment import Segment
 
 if TYPE_CHECKING:  # traversal imports this module
     from domepilot.engine.path.traversal import Traversal
+    from domepilot.engine.scene import Scene
 
 
 @dataclass(frozen=True, eq=False)
@@ -60,7 +63,7 @@ class PathSamples:
 class Path:
     """Segments in order; see the module docstring for the timeline."""
 
-    def __init__(self, segments: list[Segment], scene, profile_name: str,
+    def __init__(self, segments: list[Segment], scene: Scene, profile_name: str,
                  start_jump: bool = False) -> None:
         if not segments:
             raise ValueError("a path needs at least one segment")
@@ -115,17 +118,18 @@ class Path:
             k = int(segment)
         seg = self.segments[k]
         frame, offset, quat, distance, _f = seg.evaluate_one(t - seg.start_time_s)
-        offset = np.array(offset)
+        offset_m = np.array(offset)
         node = seg.start if frame == 0 else seg.end
-        return PathPose(node.node_position_m + offset, rotation_from_unit_xyzw(quat), node.node_id, offset,
+        return PathPose(node.node_position_m + offset_m, rotation_from_unit_xyzw(quat), node.node_id, offset_m,
                         t, k, distance)
 
     def pose_relative(self, t_s: float) -> tuple[str, np.ndarray, Rotation]:
         """(anchor node id, camera offset from its centre in m, rotation) at ``t_s``."""
         p = self.pose(t_s)
+        assert p.anchor is not None     # a path pose is always anchored at a segment's node
         return p.anchor, p.offset_m, p.rotation
 
-    def sample(self, times_s, segments: np.ndarray | None = None) -> PathSamples:
+    def sample(self, times_s: npt.ArrayLike, segments: np.ndarray | None = None) -> PathSamples:
         """Poses at many times at once (vectorised per segment).
 
         ``segments`` optionally forces the segment of each instant (for boundary instants that
@@ -159,22 +163,21 @@ class Path:
 
     # -- reports ----------------------------------------------------------------------------
 
-    def quality(self, fps: float = 60.0) -> dict:
+    def quality(self, fps: float = 60.0) -> dict[str, Any]:
         """The path report (see engine.path.quality)."""
-        from domepilot.engine.path.quality import quality_report
+        from domepilot.engine.path.quality import quality_report  # here: cycle, quality -> build -> path
 
         return quality_report(self, fps)
 
-    def debug_geometry(self, n: int = 200):
+    def debug_geometry(self, n: int = 200) -> DebugGeometry:
         """Samples, view-direction lines and control points for drawing (engine.path.debug)."""
-        from domepilot.engine.path.debug import debug_geometry
-
         return debug_geometry(self, n)
 
     def plan_times(self, fps: float) -> tuple[np.ndarray, np.ndarray]:
         """(times, segment) for ``plan --json`` samples: every 1/fps, plus the first and last
         instant of every segment (the last one counted in its own segment)."""
-        times, segs = [], []
+        times: list[npt.NDArray[np.float64]] = []
+        segs: list[npt.NDArray[np.int_]] = []
         for seg in self.segments:
             t0, t1 = seg.start_time_s, seg.end_time_s + seg.stop_s
             n = max(int(np.floor((t1 - t0) * fps + 1e-9)), 1)
@@ -184,7 +187,7 @@ class Path:
             segs.append(np.full(len(ts), seg.index))
         return np.concatenate(times), np.concatenate(segs)
 
-    def to_json(self, fps: float = 30.0) -> dict:
+    def to_json(self, fps: float = 30.0) -> dict[str, Any]:
         """The full ``plan --json`` document."""
         times, segs = self.plan_times(fps)
         s = self.sample(times, segs)
@@ -203,6 +206,6 @@ class Path:
 
     def traversal(self) -> Traversal:
         """A frame-stepping traversal of this path (for the show runner)."""
-        from domepilot.engine.path.traversal import Traversal
+        from domepilot.engine.path.traversal import Traversal  # here: cycle, traversal -> path
 
         return Traversal(self)

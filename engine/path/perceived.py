@@ -29,11 +29,22 @@ continuous and the travelled distance never decreases.
 
 from __future__ import annotations
 
+from collections.abc import Callable
+from typing import TYPE_CHECKING
+
 import numpy as np
-from scipy.interpolate import CubicHermiteSpline
+import numpy.typing as npt
+from scipy.interpolate import CubicHermiteSpline, PchipInterpolator
 from scipy.special import logsumexp
 
 from domepilot.engine.path.speed import TransferFunction
+from domepilot.engine.path.waypoints import Waypoint
+
+if TYPE_CHECKING:  # segment imports this module
+    from domepilot.engine.path.segment import Segment
+    from domepilot.engine.scene import Scene
+
+FloatArray = npt.NDArray[np.float64]
 
 THETA0_RAD = 0.002         # bodies smaller than ~0.1 degrees in angular radius fade out of h
 EASE = 0.15                # time fraction of each ease ramp (in perceived distance the ramps are short)
@@ -61,7 +72,8 @@ def effective_distance_m(points_m: np.ndarray, centres_m: np.ndarray, radii_m: n
     surface = np.maximum(d - r, np.maximum(_MIN_SURFACE_FRACTION * r, 1e-3))
     theta = r / np.maximum(d, r)
     log_eff = np.log(surface) + np.minimum(np.log1p(THETA0_RAD / theta), np.log(FADE_CAP))
-    return np.exp(-logsumexp(-SOFTMIN_POWER * log_eff, axis=1) / SOFTMIN_POWER)
+    h: FloatArray = np.exp(-logsumexp(-SOFTMIN_POWER * log_eff, axis=1) / SOFTMIN_POWER)
+    return h
 
 
 def _perceived_increments(s: np.ndarray, h: np.ndarray) -> np.ndarray:
@@ -109,20 +121,25 @@ class _HalfTable:
 
     def rate(self, p: np.ndarray) -> np.ndarray:
         """d(arc length)/dP (m): the effective distance h the warp actually uses."""
-        return np.exp(self.spline(p)) * self.dspline(p)
+        rate: FloatArray = np.exp(self.spline(p)) * self.dspline(p)
+        return rate
 
 
 class PerceivedDistance:
     """Perceived-distance tables of one segment (independent of its duration)."""
 
-    def __init__(self, segment, bodies: tuple[np.ndarray, np.ndarray],
+    def __init__(self, segment: Segment, bodies: tuple[np.ndarray, np.ndarray],
                  extra_s: np.ndarray | None = None) -> None:
         centres, radii = bodies
         length = segment.length_m
         self.length_m = length
         half = 0.5 * length
-        pos_s = lambda s: segment.position_at_distance_m(s, from_end=False)   # noqa: E731
-        pos_e = lambda r: segment.position_at_distance_m(r, from_end=True)    # noqa: E731
+        def pos_s(s: FloatArray) -> FloatArray:
+            return segment.position_at_distance_m(s, from_end=False)
+
+        def pos_e(r: FloatArray) -> FloatArray:
+            return segment.position_at_distance_m(r, from_end=True)
+
         h_start = float(effective_distance_m(pos_s(np.array([0.0])), centres, radii)[0])
         h_end = float(effective_distance_m(pos_e(np.array([0.0])), centres, radii)[0])
         extra = np.asarray(extra_s if extra_s is not None else [], float)
@@ -134,14 +151,15 @@ class PerceivedDistance:
         self.total = self._forward.total + self._back.total
         self.half_p = self._forward.total
 
-    def _grid(self, position, span: float, h0: float, extra: np.ndarray, centres, radii):
+    def _grid(self, position: Callable[[FloatArray], FloatArray], span: float, h0: float, extra: FloatArray,
+              centres: FloatArray, radii: FloatArray) -> tuple[FloatArray, FloatArray]:
         lo = min(max(h0, 1e-3) * 1e-3, 1e-3 * span)
-        parts = [[0.0], np.geomspace(lo, span, GRID_GEOMETRIC), np.linspace(0.0, span, GRID_EVEN), extra]
+        parts: list[npt.ArrayLike] = [[0.0], np.geomspace(lo, span, GRID_GEOMETRIC), np.linspace(0.0, span, GRID_EVEN), extra]
         # Waypoints sit near bodies too: the grid is geometric on both sides of each of them.
         around = np.geomspace(max(lo, 1e-9 * span), span, GRID_GEOMETRIC)
         for e in extra:
             parts += [e - around, e + around]
-        x = np.concatenate(parts)
+        x: FloatArray = np.concatenate(parts)
         x = np.unique(np.clip(x, 0.0, span))
         h = np.maximum(effective_distance_m(position(x), centres, radii), 1e-300)
         if self.level_weight is not None and len(x) > 2:
@@ -178,10 +196,11 @@ class PerceivedDistance:
         s = np.asarray(s_m, float)
         fwd = np.interp(s, self._forward.x, self._forward.p)
         back = self.total - np.interp(self.length_m - s, self._back.x, self._back.p)
-        return np.where(s <= 0.5 * self.length_m, fwd, back)
+        out: FloatArray = np.where(s <= 0.5 * self.length_m, fwd, back)
+        return out
 
 
-def _over_one_body(segment, centres: np.ndarray, radii: np.ndarray) -> bool:
+def _over_one_body(segment: Segment, centres: np.ndarray, radii: np.ndarray) -> bool:
     """Both ends of ``segment`` within ``SAME_BODY_FACTOR`` radii of one body larger than both end
     nodes (two sites on a planet, a site and a low orbit)."""
     if len(radii) == 0:
@@ -203,41 +222,41 @@ class PerceivedSpeedProfile:
     """
 
     def __init__(self, table: PerceivedDistance, duration_s: float,
-                 transfer: TransferFunction | None = None, warp=None) -> None:
+                 transfer: TransferFunction | None = None, warp: PchipInterpolator | None = None) -> None:
         self.table = table
         self.length_m = table.length_m
         self.duration_s = float(duration_s)
         self.transfer = transfer if transfer is not None else TransferFunction(table.ease)
         self.warp = warp
 
-    def _phase(self, t_s) -> np.ndarray:
+    def _phase(self, t_s: npt.ArrayLike) -> FloatArray:
         tau = np.clip(np.atleast_1d(np.asarray(t_s, float)) / self.duration_s, 0.0, 1.0)
         return tau if self.warp is None else np.clip(self.warp(tau), 0.0, 1.0)
 
-    def progress(self, t_s) -> np.ndarray:
+    def progress(self, t_s: npt.ArrayLike) -> FloatArray:
         """Perceived progress P / P_total in [0, 1] at segment time(s) ``t_s``."""
         return self.transfer.fraction(self._phase(t_s))
 
-    def _pq(self, t_s):
+    def _pq(self, t_s: npt.ArrayLike) -> tuple[FloatArray, FloatArray]:
         phase = self._phase(t_s)
         tot = self.table.total
         return tot * self.transfer.fraction(phase), tot * self.transfer.remaining(phase)
 
-    def distances_m(self, t_s) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    def distances_m(self, t_s: npt.ArrayLike) -> tuple[FloatArray, FloatArray, npt.NDArray[np.bool_]]:
         """(travelled, remaining, first-half mask) at segment time(s) ``t_s``."""
         p, q = self._pq(t_s)
         return self.table.distances(p, q)
 
-    def distance_m(self, t_s) -> np.ndarray:
+    def distance_m(self, t_s: npt.ArrayLike) -> FloatArray:
         return self.distances_m(t_s)[0]
 
-    def fraction(self, t_s) -> np.ndarray:
+    def fraction(self, t_s: npt.ArrayLike) -> FloatArray:
         return self.distances_m(t_s)[0] / self.length_m
 
-    def remaining_fraction(self, t_s) -> np.ndarray:
+    def remaining_fraction(self, t_s: npt.ArrayLike) -> FloatArray:
         return self.distances_m(t_s)[1] / self.length_m
 
-    def speed_m_s(self, t_s) -> np.ndarray:
+    def speed_m_s(self, t_s: npt.ArrayLike) -> FloatArray:
         """ds/dt (m/s) = ds/dP * dP/dt (dP/dt from the closed-form transfer function)."""
         t = np.atleast_1d(np.asarray(t_s, float))
         p, q = self._pq(t)
@@ -245,7 +264,7 @@ class PerceivedSpeedProfile:
         dphase = 1.0
         if self.warp is not None:
             dphase = self.warp.derivative()(tau)
-        dp_dt = self.table.total * self.transfer.g(self._phase(t)) / self.transfer.total * dphase / self.duration_s
+        dp_dt: FloatArray = self.table.total * self.transfer.g(self._phase(t)) / self.transfer.total * dphase / self.duration_s
         return self.table.rate_m(p, q) * dp_dt
 
     @property
@@ -266,7 +285,8 @@ class PerceivedSpeedProfile:
         return 0.5 * (lo + hi)
 
 
-def nearby_bodies(scene, seg_points_m: np.ndarray, start, end) -> tuple[np.ndarray, np.ndarray, list[str]]:
+def nearby_bodies(scene: Scene, seg_points_m: FloatArray, start: Waypoint,
+                  end: Waypoint) -> tuple[FloatArray, FloatArray, list[str]]:
     """Bodies that can be the nearest visible surface along a curve: (centres, radii, ids).
 
     ``seg_points_m`` (k, 3): the curve's control points (world m; the curve lies in their hull).

@@ -11,21 +11,25 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from collections.abc import Callable
+from typing import Any
+
 import numpy as np
+import numpy.typing as npt
+from scipy.interpolate import PchipInterpolator
 from scipy.spatial.transform import Rotation
 
 from domepilot.engine.path.arclength import ArcLengthTable
 from domepilot.engine.path.bezier import END, START, BezierSpline
 from domepilot.engine.path.curves.base import CurveGeometry
+from domepilot.engine.path.perceived import PerceivedDistance, PerceivedSpeedProfile
 from domepilot.engine.path.spec import Stop
-from domepilot.engine.path.speed import SpeedProfile
+from domepilot.engine.path.speed import SpeedProfile, TransferFunction
 from domepilot.engine.path.waypoints import Waypoint
 
 
 def _phase_at_progress(progress: np.ndarray, ease: float) -> np.ndarray:
     """Time fractions at which the transfer function (ramps of ``ease``) reaches ``progress``."""
-    from domepilot.engine.path.speed import TransferFunction
-
     tf = TransferFunction(ease)
     lo = np.zeros_like(progress)
     hi = np.ones_like(progress)
@@ -34,7 +38,8 @@ def _phase_at_progress(progress: np.ndarray, ease: float) -> np.ndarray:
         below = tf.fraction(mid) < progress
         lo = np.where(below, mid, lo)
         hi = np.where(below, hi, mid)
-    return 0.5 * (lo + hi)
+    out: npt.NDArray[np.float64] = 0.5 * (lo + hi)
+    return out
 
 
 def _bezier_points(controls: np.ndarray, piece: np.ndarray, u: np.ndarray) -> np.ndarray:
@@ -44,15 +49,17 @@ def _bezier_points(controls: np.ndarray, piece: np.ndarray, u: np.ndarray) -> np
     c = controls[np.asarray(piece)]
     u = np.asarray(u, dtype=float)[:, None]
     v = 1.0 - u
-    return (v * v * v * c[:, 0] + 3.0 * u * v * v * c[:, 1]) + 3.0 * u * u * v * c[:, 2] + u * u * u * c[:, 3]
+    out: npt.NDArray[np.float64] = (v * v * v * c[:, 0] + 3.0 * u * v * v * c[:, 1]) + 3.0 * u * u * v * c[:, 2] + u * u * u * c[:, 3]
+    return out
 
 
-def _bezier_point_one(controls: list, piece: int, u: float) -> tuple[float, float, float]:
+def _bezier_point_one(controls: list[list[list[float]]], piece: int, u: float) -> tuple[float, float, float]:
     """:func:`_bezier_points` at one instant in Python floats (the same bits)."""
     c0, c1, c2, c3 = controls[piece]
     v = 1.0 - u
     w0, w1, w2, w3 = v * v * v, 3.0 * u * v * v, 3.0 * u * u * v, u * u * u
-    return tuple((w0 * c0[i] + w1 * c1[i]) + w2 * c2[i] + w3 * c3[i] for i in range(3))
+    x, y, z = ((w0 * c0[i] + w1 * c1[i]) + w2 * c2[i] + w3 * c3[i] for i in range(3))
+    return x, y, z
 
 
 def _reversed(controls: np.ndarray) -> np.ndarray:
@@ -80,7 +87,7 @@ class Segment:
 
     def __init__(self, index: int, curve_name: str, target: str, start: Waypoint, end: Waypoint,
                  geometry: CurveGeometry, duration_s: float | None, stop: Stop,
-                 default_duration, bodies: tuple[np.ndarray, np.ndarray] | None = None,
+                 default_duration: Callable[[float], float], bodies: tuple[np.ndarray, np.ndarray] | None = None,
                  waypoint_times_s: tuple[float | None, ...] = ()) -> None:
         self.index = index
         self.curve = curve_name
@@ -109,34 +116,29 @@ class Segment:
         self.duration_s = float(duration_s) if duration_s is not None else float(default_duration(self.length_m))
         self.thesis_duration_s = float(default_duration(self.length_m))
         self.explicit_duration = duration_s is not None
-        self.perceived = None
+        self.perceived: PerceivedDistance | None = None
         self.waypoint_distances_m = np.zeros(0)
         self.waypoint_times_s = tuple(waypoint_times_s)
         if geometry.perceived_speed:
-            from domepilot.engine.path.perceived import PerceivedDistance
-
             mask = geometry.waypoint_mask
             if mask is not None and len(mask) > 2:
                 knots = np.flatnonzero(mask)[1:-1]
                 self.waypoint_distances_m = self.arclength.piece_start_m[knots]
             self.perceived = PerceivedDistance(self, bodies if bodies is not None else (np.zeros((0, 3)), np.zeros(0)),
                                                self.waypoint_distances_m)
-        self.comfort: dict = {}
+        self.comfort: dict[str, Any] = {}
         self.start_time_s = 0.0   # set by the path
         self.set_duration(self.duration_s)
 
     def set_duration(self, duration_s: float) -> None:
         """(Re)time the motion to ``duration_s`` seconds (the geometry stays as it is)."""
         self.duration_s = float(duration_s)
+        self.speed: SpeedProfile | PerceivedSpeedProfile
         if self.perceived is None:
             self.speed = SpeedProfile(self.length_m, self.duration_s)
             return
-        from domepilot.engine.path.perceived import PerceivedSpeedProfile
-
         warp = None
         if len(self.waypoint_distances_m):
-            from scipy.interpolate import PchipInterpolator
-
             phases = _phase_at_progress(self.perceived.at_distance(self.waypoint_distances_m) / self.perceived.total,
                                         self.perceived.ease)
             given = self.waypoint_times_s
@@ -166,9 +168,11 @@ class Segment:
         x = np.atleast_1d(np.asarray(x_m, float))
         if from_end:
             piece, v = self.arclength_back.invert(x)
-            return self.end.node_position_m + self.spline_end_back.position(piece, v)
+            out: npt.NDArray[np.float64] = self.end.node_position_m + self.spline_end_back.position(piece, v)
+            return out
         piece, u = self.arclength.invert(x)
-        return self.start.node_position_m + self.spline_start.position(piece, u)
+        out = self.start.node_position_m + self.spline_start.position(piece, u)
+        return out
 
     @property
     def end_time_s(self) -> float:
@@ -186,9 +190,10 @@ class Segment:
     def node_id(self, frame: int) -> str:
         return self.start.node_id if frame == START else self.end.node_id
 
-    def _positions(self, t: np.ndarray):
+    def _positions(self, t: npt.NDArray[np.float64]) -> tuple[npt.NDArray[np.int_], npt.NDArray[np.float64],
+                                                             npt.NDArray[np.float64], npt.NDArray[np.float64]]:
         """(frame, offset from that frame's node (n, 3) m, distance m, distance fraction) at times t."""
-        if self.perceived is not None:
+        if isinstance(self.speed, PerceivedSpeedProfile):
             s, remaining_all, first = self.speed.distances_m(t)
             frame = (~first).astype(int)
             f = s / self.length_m
@@ -203,7 +208,7 @@ class Segment:
             offset[ahead] = _bezier_points(self.controls_start, piece, u)
         behind = ~ahead
         if np.any(behind):
-            if self.perceived is not None:
+            if isinstance(self.speed, PerceivedSpeedProfile):
                 remaining = remaining_all[behind] * (self.arclength_back.length_m / self.length_m)
             else:
                 remaining = self.speed.remaining_fraction(t[behind]) * self.arclength_back.length_m
@@ -214,7 +219,7 @@ class Segment:
 
     def _position_one(self, t: float) -> tuple[int, tuple[float, float, float], float, float]:
         """:meth:`_positions` at one segment time in Python floats (the same bits)."""
-        if self.perceived is not None:
+        if isinstance(self.speed, PerceivedSpeedProfile):
             # The perceived-speed warp is evaluated by its own (vectorised) code.
             s_a, r_a, first_a = self.speed.distances_m(np.array([t]))
             s, remaining_all, frame = float(s_a[0]), float(r_a[0]), 0 if first_a[0] else 1
@@ -226,14 +231,14 @@ class Segment:
         if frame == START:
             piece, u = self.arclength.invert_one(s)
             return frame, _bezier_point_one(self._controls_start_l, piece, u), s, f
-        if self.perceived is not None:
+        if isinstance(self.speed, PerceivedSpeedProfile):
             remaining = remaining_all * (self.arclength_back.length_m / self.length_m)
         else:
             remaining = self.speed.transfer.remaining_one(t / self.duration_s) * self.arclength_back.length_m
         piece, v = self.arclength_back.invert_one(remaining)
         return frame, _bezier_point_one(self._controls_end_back_l, piece, v), self.length_m - remaining, f
 
-    def evaluate_one(self, t_local_s: float) -> tuple[int, tuple[float, float, float], tuple, float, float]:
+    def evaluate_one(self, t_local_s: float) -> tuple[int, tuple[float, ...], tuple[float, ...], float, float]:
         """(frame, offset m, quaternion (x, y, z, w), distance m, fraction) at one segment time:
         the same bits as :meth:`evaluate` of ``[t_local_s]``, without numpy's per-call overhead."""
         t = float(t_local_s)
@@ -247,7 +252,7 @@ class Segment:
         return frame, offset, orient.rotation_one(param, offset, frame), s, f
 
     @property
-    def _end_quats(self):
+    def _end_quats(self) -> tuple[list[float], list[float]]:
         return self.start.rotation.as_quat().tolist(), self.end.rotation.as_quat().tolist()
 
     def evaluate(self, t_local_s: np.ndarray) -> SegmentState:
@@ -279,17 +284,19 @@ class Segment:
     def world_position_m(self, state: SegmentState) -> np.ndarray:
         """World positions (m) of evaluated states."""
         base = np.where(state.frame[:, None] == START, self.start.node_position_m, self.end.node_position_m)
-        return base + state.offset_m
+        out: npt.NDArray[np.float64] = base + state.offset_m
+        return out
 
     def control_points_world_m(self) -> np.ndarray:
         """All control points (knots and handles) in world coordinates (m)."""
         pts = self.geometry.points
         base = np.where(pts.tags[:, None] == START, self.start.node_position_m, self.end.node_position_m)
-        return base + pts.offsets_m
+        out: npt.NDArray[np.float64] = base + pts.offsets_m
+        return out
 
-    def to_json(self) -> dict:
+    def to_json(self) -> dict[str, Any]:
         """The segment as in ``plan --json``."""
-        out = {"index": self.index, "curve": self.curve, "target": self.target,
+        out: dict[str, Any] = {"index": self.index, "curve": self.curve, "target": self.target,
                "start_time": self.start_time_s, "duration": self.duration_s,
                "length": self.length_m, "stop": self.stop.to_json()}
         if self.geometry.repairs:

@@ -16,23 +16,29 @@ So the travelled distance is an exact function of time: ``s(0) = 0``, ``s(T) = L
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TypeVar
 
 import numpy as np
+import numpy.typing as npt
 
 DEFAULT_EASE = 0.25  # fraction of the duration spent accelerating (and the same decelerating)
 
+FloatArray = npt.NDArray[np.float64]
+# The polynomials run on arrays (the profile) and on Python floats (one frame's worth).
+_X = TypeVar("_X", float, FloatArray)
 
-def _smootherstep(x: np.ndarray) -> np.ndarray:
+
+def _smootherstep(x: _X) -> _X:
     return x * x * x * (x * (6.0 * x - 15.0) + 10.0)
 
 
-def _smootherstep_integral(x: np.ndarray) -> np.ndarray:
+def _smootherstep_integral(x: _X) -> _X:
     """Integral of :func:`_smootherstep` from 0 to ``x``."""
     x2 = x * x
     return x2 * x2 * (x * (x - 3.0) + 2.5)
 
 
-def _smootherstep_derivative(x: np.ndarray) -> np.ndarray:
+def _smootherstep_derivative(x: _X) -> _X:
     return 30.0 * x * x * (x - 1.0) * (x - 1.0)
 
 
@@ -51,9 +57,9 @@ class TransferFunction:
         """``G(1)``: the integral of ``g`` over [0, 1]."""
         return 1.0 - self.ease
 
-    def g(self, tau: np.ndarray) -> np.ndarray:
+    def g(self, tau: npt.ArrayLike) -> FloatArray:
         """Relative speed at time fraction(s) ``tau`` (1 on the cruise plateau)."""
-        tau = np.clip(np.asarray(tau, dtype=float), 0.0, 1.0)
+        tau = np.clip(np.asarray(tau, dtype=np.float64), 0.0, 1.0)
         a = self.ease
         out = np.ones_like(tau)
         lo = tau < a
@@ -62,9 +68,9 @@ class TransferFunction:
         out[hi] = _smootherstep((1.0 - tau[hi]) / a)
         return out
 
-    def dg(self, tau: np.ndarray) -> np.ndarray:
+    def dg(self, tau: npt.ArrayLike) -> FloatArray:
         """Derivative of :meth:`g` with respect to ``tau``."""
-        tau = np.clip(np.asarray(tau, dtype=float), 0.0, 1.0)
+        tau = np.clip(np.asarray(tau, dtype=np.float64), 0.0, 1.0)
         a = self.ease
         out = np.zeros_like(tau)
         lo = tau < a
@@ -73,15 +79,16 @@ class TransferFunction:
         out[hi] = -_smootherstep_derivative((1.0 - tau[hi]) / a) / a
         return out
 
-    def _phases(self, tau: np.ndarray):
+    def _phases(self, tau: npt.ArrayLike) -> tuple[FloatArray, float, npt.NDArray[np.bool_],
+                                                   npt.NDArray[np.bool_], npt.NDArray[np.bool_]]:
         """(tau clamped to [0, 1], ease, masks of the ease-in, cruise and ease-out instants)."""
-        tau = np.clip(np.asarray(tau, dtype=float), 0.0, 1.0)
+        tau = np.clip(np.asarray(tau, dtype=np.float64), 0.0, 1.0)
         a = self.ease
         lo = tau < a
         hi = tau > 1.0 - a
         return tau, a, lo, ~(lo | hi), hi
 
-    def G(self, tau: np.ndarray) -> np.ndarray:
+    def G(self, tau: npt.ArrayLike) -> FloatArray:
         """Integral of ``g`` from 0 to ``tau`` (closed form); ``G(1) == total`` exactly."""
         tau, a, lo, mid, hi = self._phases(tau)
         out = np.empty_like(tau)
@@ -91,7 +98,7 @@ class TransferFunction:
         out[hi] = self.total - a * _smootherstep_integral((1.0 - tau[hi]) / a)
         return out
 
-    def fraction(self, tau: np.ndarray) -> np.ndarray:
+    def fraction(self, tau: npt.ArrayLike) -> FloatArray:
         """Travelled fraction of the length at time fraction(s) ``tau``: 0 at 0, exactly 1 at 1."""
         return self.G(tau) / self.total
 
@@ -120,7 +127,7 @@ class TransferFunction:
             r = (1.0 - 0.5 * a) - tau
         return r / self.total
 
-    def remaining(self, tau: np.ndarray) -> np.ndarray:
+    def remaining(self, tau: npt.ArrayLike) -> FloatArray:
         """``1 - fraction(tau)`` computed from the far end, so it keeps full relative precision
         near the end (a 1e22 m path still resolves the last metres)."""
         tau, a, lo, mid, hi = self._phases(tau)
@@ -139,25 +146,25 @@ class SpeedProfile:
     duration_s: float
     transfer: TransferFunction = TransferFunction()
 
-    def distance_m(self, t_s: np.ndarray) -> np.ndarray:
+    def distance_m(self, t_s: npt.ArrayLike) -> FloatArray:
         """Travelled distance (m) at segment time(s) ``t_s``; clamped to [0, length]."""
         tau = np.asarray(t_s, dtype=float) / self.duration_s
         return self.length_m * self.transfer.fraction(tau)
 
-    def fraction(self, t_s: np.ndarray) -> np.ndarray:
+    def fraction(self, t_s: npt.ArrayLike) -> FloatArray:
         """Travelled fraction in [0, 1] at segment time(s) ``t_s``."""
         return self.transfer.fraction(np.asarray(t_s, dtype=float) / self.duration_s)
 
-    def remaining_fraction(self, t_s: np.ndarray) -> np.ndarray:
+    def remaining_fraction(self, t_s: npt.ArrayLike) -> FloatArray:
         """Fraction of the length still ahead at segment time(s) ``t_s`` (precise near the end)."""
         return self.transfer.remaining(np.asarray(t_s, dtype=float) / self.duration_s)
 
-    def speed_m_s(self, t_s: np.ndarray) -> np.ndarray:
+    def speed_m_s(self, t_s: npt.ArrayLike) -> FloatArray:
         """Speed (m/s) at segment time(s) ``t_s``."""
         tau = np.asarray(t_s, dtype=float) / self.duration_s
         return self.length_m / self.duration_s * self.transfer.g(tau) / self.transfer.total
 
-    def acceleration_m_s2(self, t_s: np.ndarray) -> np.ndarray:
+    def acceleration_m_s2(self, t_s: npt.ArrayLike) -> FloatArray:
         """Tangential acceleration (m/s^2) at segment time(s) ``t_s``."""
         tau = np.asarray(t_s, dtype=float) / self.duration_s
         return self.length_m / self.duration_s**2 * self.transfer.dg(tau) / self.transfer.total

@@ -8,25 +8,30 @@ at a ``wait`` stop the traversal halts on the segment's end state until :meth:`c
 
 from __future__ import annotations
 
+import numpy as np
+
 from domepilot.engine.path.orientation import smootherstep
+from domepilot.engine.path.path import Path, PathPose
+from domepilot.engine.path.segment import Segment
 from domepilot.engine.path.spec import StopKind
 
 
 class Traversal:
     """Walks a :class:`~engine.path.path.Path` frame by frame."""
 
-    def __init__(self, path) -> None:
+    def __init__(self, path: Path) -> None:
         self.path = path
         self.t_s = 0.0
         self.speed_factor = 1.0
         self.waiting = False
         self._ease: tuple[float, float, float, float] | None = None  # (from, to, elapsed, length)
         self._released: set[int] = set()
+        self.segment_waiting = -1   # the segment whose wait stop holds the traversal
 
     @property
     def done(self) -> bool:
         """True once the end state is reached."""
-        return self.t_s >= self.path.duration
+        return bool(self.t_s >= self.path.duration)
 
     @property
     def segment(self) -> int:
@@ -37,9 +42,9 @@ class Traversal:
         """Distance travelled since the path start (m)."""
         i = self.segment
         before = sum(s.length_m for s in self.path.segments[:i])
-        return before + self.path.pose(self.t_s).distance_m
+        return float(before + self.path.pose(self.t_s).distance_m)
 
-    def pose(self):
+    def pose(self) -> PathPose:
         """The pose at the current path time."""
         return self.path.pose(self.t_s)
 
@@ -74,7 +79,7 @@ class Traversal:
         self._ease = None if elapsed >= length else (a, b, elapsed, length)
         return 0.5 * (before + self.speed_factor) * dt_s
 
-    def step(self, dt_s: float):
+    def step(self, dt_s: float) -> PathPose:
         """Advance by one frame of ``dt_s`` seconds (frame time) and return the new pose."""
         if dt_s < 0:
             raise ValueError(f"frame time must not be negative, got {dt_s}")
@@ -94,10 +99,8 @@ class Traversal:
         self.t_s = new_t
         return self.path.pose(self.t_s)
 
-    def _pose_at_end_of(self, seg, t_s: float):
+    def _pose_at_end_of(self, seg: Segment, t_s: float) -> PathPose:
         self.t_s = t_s
-        s = self.path.sample([t_s], [seg.index])
-        from domepilot.engine.path.path import PathPose
-
+        s = self.path.sample([t_s], np.array([seg.index]))
         return PathPose(s.position[0], s.rotations[0], s.anchor[0], s.offset_m[0], t_s, seg.index,
                         float(s.distance_m[0]))

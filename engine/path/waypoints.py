@@ -22,10 +22,13 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+import numpy.typing as npt
 from scipy.spatial.transform import Rotation
 
 from domepilot.engine.camera import Oriented, Pose, any_perpendicular, look_at_rotation, normalize
-from domepilot.engine.navstate import model_frame_rotation
+from domepilot.engine.navstate import NavigationState, model_frame_rotation
+from domepilot.engine.node import Node
+from domepilot.engine.scene import Scene
 
 DEFAULT_HEIGHT_FACTOR = 2.0        # default height above the bounding sphere, in radii
 DEFAULT_OFFSET_ANGLE_DEG = 30.0    # turn of the Sun direction towards the approach side
@@ -55,19 +58,20 @@ class Waypoint(Oriented):
     @property
     def position_m(self) -> np.ndarray:
         """World position (m)."""
-        return self.node_position_m + self.offset_m
+        position: npt.NDArray[np.float64] = self.node_position_m + self.offset_m
+        return position
 
     def pose(self) -> Pose:
         """This state as a camera pose (world position, rotation, anchor)."""
         return Pose(self.position_m, self.rotation, self.node_id)
 
 
-def valid_radius_m(node) -> float:
+def valid_radius_m(node: Node) -> float:
     """Bounding-sphere radius used for placing the camera (at least ``MIN_RADIUS_M``)."""
     return max(float(node.radius_m), MIN_RADIUS_M)
 
 
-def waypoint_from_pose(pose: Pose, scene) -> Waypoint:
+def waypoint_from_pose(pose: Pose, scene: Scene) -> Waypoint:
     """A waypoint for a free camera pose: tied to its anchor, or else to the relevant body that
     looks largest from there (smallest distance / radius)."""
     node_id = pose.anchor if pose.anchor is not None and pose.anchor in scene else None
@@ -84,13 +88,13 @@ def waypoint_from_pose(pose: Pose, scene) -> Waypoint:
                     pose.rotation)
 
 
-def _larger_body_near(scene, node, centre: np.ndarray) -> int | None:
+def _larger_body_near(scene: Scene, node: Node, centre: np.ndarray) -> int | None:
     """Index (relevant index) of the largest body the target lies within PROXIMITY_FACTOR radii of."""
     # The node itself sits at d = 0 and so never counts.
     return scene.relevant.largest_near(centre, PROXIMITY_FACTOR, float(node.radius_m))
 
 
-def _push_clear(scene, node_id: str, centre: np.ndarray, direction: np.ndarray,
+def _push_clear(scene: Scene, node_id: str, centre: np.ndarray, direction: np.ndarray,
                 distance_m: float) -> float:
     """Distance along ``direction`` from ``centre`` at which the camera sits clear of other bodies."""
     idx = scene.relevant
@@ -125,7 +129,7 @@ def _approach_side(out: np.ndarray, incoming: np.ndarray, body_angular_radius_ra
     return normalize(Rotation.from_rotvec(angle * normalize(axis)).apply(out))
 
 
-def default_waypoint(scene, node, start: Waypoint, height_m: float | None = None,
+def default_waypoint(scene: Scene, node: Node, start: Waypoint, height_m: float | None = None,
                      use_target_up: bool = False, approach_side: bool = False) -> Waypoint:
     """Default end state for a node target (fig. 6.1, 6.2); see the module docstring.
 
@@ -162,7 +166,7 @@ def default_waypoint(scene, node, start: Waypoint, height_m: float | None = None
         to_sun = normalize(sun_offset)
         to_start = start.position_m - centre
         axis = np.cross(to_start, to_sun)
-        if np.linalg.norm(axis) < 1e-12 * max(np.linalg.norm(to_start), 1.0):
+        if np.linalg.norm(axis) < 1e-12 * max(float(np.linalg.norm(to_start)), 1.0):
             axis = any_perpendicular(to_sun)
         turn = Rotation.from_rotvec(-np.radians(DEFAULT_OFFSET_ANGLE_DEG) * normalize(axis))
         step_dir = normalize(turn.apply(to_sun))
@@ -173,13 +177,14 @@ def default_waypoint(scene, node, start: Waypoint, height_m: float | None = None
     return Waypoint(node.id, centre, radius, offset, look_at_rotation(-offset, up), up)
 
 
-def target_up(scene, node_id: str) -> np.ndarray:
+def target_up(scene: Scene, node_id: str) -> np.ndarray:
     """The node's north pole direction (world), or world +Z where it has no body frame."""
     rot = scene.body_rotation(node_id)
-    return np.array([0.0, 0.0, 1.0]) if rot is None else rot.apply([0.0, 0.0, 1.0])
+    up: npt.NDArray[np.float64] = np.array([0.0, 0.0, 1.0]) if rot is None else rot.apply([0.0, 0.0, 1.0])
+    return up
 
 
-def position_waypoint(scene, node, offset_m: np.ndarray, start: Waypoint,
+def position_waypoint(scene: Scene, node: Node, offset_m: np.ndarray, start: Waypoint,
                       use_target_up: bool = False) -> Waypoint:
     """End state at ``offset_m`` (m) from the node centre, looking at the centre. ``offset_m`` is in
     the node's model frame (body-fixed; Galactic for a node without a rotation model), as
@@ -190,15 +195,16 @@ def position_waypoint(scene, node, offset_m: np.ndarray, start: Waypoint,
     return Waypoint(node.id, centre, valid_radius_m(node), offset, look_at_rotation(-offset, up), up)
 
 
-def navstate_waypoint(scene, state, where: str) -> Waypoint:
+def navstate_waypoint(scene: Scene, state: NavigationState, where: str) -> Waypoint:
     """End (or start) state given as a navigation state."""
     pose = state.to_pose(scene, where=where)
+    assert pose.anchor is not None      # to_pose always anchors its pose
     node = scene.node(pose.anchor)
     centre = scene.position(node.id)
     return Waypoint(node.id, centre, valid_radius_m(node), pose.position - centre, pose.rotation)
 
 
-def home_waypoint(scene) -> Waypoint:
+def home_waypoint(scene: Scene) -> Waypoint:
     """Where a plan starts without a start state: Earth seen from 10 radii on its day side."""
     node = scene.node("Earth")
     centre = scene.position(node.id)
