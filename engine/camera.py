@@ -9,9 +9,8 @@ rotations are :class:`scipy.spatial.transform.Rotation` objects.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
-
 from collections.abc import Sequence
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np

@@ -9,9 +9,8 @@ so both ends are exact.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 from collections.abc import Callable
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
