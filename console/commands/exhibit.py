@@ -86,7 +86,7 @@ def _parse_time(text: str, tz: dt.tzinfo, what: str) -> dt.datetime:
 
 def run(args: argparse.Namespace) -> int:
     """Run the exhibit (or write its unit); returns the exit status."""
-    from domepilot.console.commands._common import check_fps, check_range
+    from domepilot.console.commands._common import check_fps, check_range, load_profile_option
     from domepilot.console.errors import ConsoleError
     from domepilot.devices.registry import check_url
 
@@ -124,6 +124,8 @@ def run(args: argparse.Namespace) -> int:
                                "$WAYLAND_DISPLAY are not set; see docs/exhibit.md for the dome "
                                "PC's session)")
     # --dry-run too: a rehearsal of the schedule must fail where the real run would.
+    if args.profile:   # named as the option, not as each show it would override
+        load_profile_option(args.profile)
     verify_show_files(schedule)
     cache = _preflight(schedule, args.profile)
 
