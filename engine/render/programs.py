@@ -19,10 +19,13 @@ def source(name: str) -> str:
 
 
 def program(ctx: Any, vert: str, frag: str, vert_includes: tuple[str, ...] = ("common.glsl",),
-            frag_includes: tuple[str, ...] = ("common.glsl",)) -> Any:
-    """A linked program from shader files, each prefixed with the version line and includes."""
-    vs = _VERSION + "".join(source(i) for i in vert_includes) + source(vert)
-    fs = _VERSION + "".join(source(i) for i in frag_includes) + source(frag)
+            frag_includes: tuple[str, ...] = ("common.glsl",), defines: tuple[str, ...] = ()) -> Any:
+    """A linked program from shader files, each prefixed with the version line, ``#define`` lines
+    for ``defines`` (compile-time switches: a software rasteriser runs both sides of a branch on
+    a uniform) and the includes."""
+    head = _VERSION + "".join(f"#define {name}\n" for name in defines)
+    vs = head + "".join(source(i) for i in vert_includes) + source(vert)
+    fs = head + "".join(source(i) for i in frag_includes) + source(frag)
     try:
         return ctx.program(vertex_shader=vs, fragment_shader=fs)
     except Exception as exc:  # noqa: BLE001 - moderngl raises plain Exception on compile errors

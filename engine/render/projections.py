@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -223,6 +224,20 @@ def needed_faces(projection: str, fov_deg: float, tilt_deg: float, face_px: int,
         y1 = min(face_px, int(math.ceil((hi[1] + 1.0) / 2.0 * face_px)) + 2)
         out.append((face, (x0, y0, x1 - x0, y1 - y0)))
     return out
+
+
+def image_polygon(settings: Any, sides: int = 64, margin_px: float = 1.0) -> np.ndarray:
+    """A triangle fan (flat float32 ``x0, y0, x1, y1 ...``, image pixels, y down) around the
+    fisheye circle of ``settings`` (an engine.render.RenderSettings): its centre, then
+    ``sides + 1`` corners of a polygon whose sides touch a circle ``margin_px`` wider. Every
+    pixel centre inside the circle lies inside it; the final pass draws only there."""
+    frame = settings.projector_frame
+    cx, cy = frame.center_px
+    # The inscribed circle of a regular polygon has the apothem R cos(pi / sides).
+    radius = (0.5 * frame.diameter_px + margin_px) / math.cos(math.pi / sides)
+    a = np.linspace(0.0, 2.0 * math.pi, sides + 1)
+    rim = np.stack([cx + radius * np.cos(a), cy + radius * np.sin(a)], axis=1)
+    return np.concatenate([[[cx, cy]], rim]).astype(np.float32).ravel()
 
 
 def default_face_px(projection: str, size_px: int, width_px: int, fov_deg: float = 180.0,

@@ -20,7 +20,13 @@ from domepilot.engine.render.bodies import BodyLayer, body_instances
 from domepilot.engine.render.deepsky import galaxy_rows
 from domepilot.engine.render.overlay import check_fade, debug_markers, debug_segments
 from domepilot.engine.render.programs import set_uniform
-from domepilot.engine.render.projections import cube_frame, dome_basis, face_eye_matrix, needed_faces
+from domepilot.engine.render.projections import (
+    cube_frame,
+    dome_basis,
+    face_eye_matrix,
+    image_polygon,
+    needed_faces,
+)
 from domepilot.engine.render.settings import RenderSettings
 from domepilot.engine.render.view import FrameView
 
@@ -126,12 +132,21 @@ class Renderer:
                 self._cube.faces[face].scissor = box
             q = cube_frame(s.projection, s.tilt_deg)
             self._cube_to_cam = q
-            self._final = program(ctx, "fullscreen.vert", "final.frag", (), ("projector.glsl",))
-            self._final_vao = ctx.vertex_array(self._final, [(self._quad, "2f", "in_corner")])
-            self._final["u_mode"].value = 0 if s.projection == "fisheye" else 1
-            self._final["u_half_fov"].value = math.radians(s.fov_deg / 2.0)
-            self._final["u_dome_to_cube"].value = _mat3(q.T @ dome_basis(s.tilt_deg))
-            self._final["u_cam_to_cube"].value = _mat3(q.T)
+            fisheye = s.projection == "fisheye"
+            self._final = program(ctx, "image.vert", "final.frag", (), ("projector.glsl",),
+                                  ("FISHEYE",) if fisheye else ("EQUIRECT",))
+            # The fisheye's pass covers only its circle (a polygon around it): on a software
+            # rasteriser the pixels outside it (a fifth of a domemaster) cost nothing but a clear.
+            width, height = s.output_size
+            outline = image_polygon(s) if fisheye else np.array(
+                [0, 0, width, 0, 0, height, width, height], np.float32)
+            self._final_mode = moderngl.TRIANGLE_FAN if fisheye else moderngl.TRIANGLE_STRIP
+            self._final_vertices = len(outline) // 2
+            self._final_buf = ctx.buffer(outline.tobytes())
+            self._final_vao = ctx.vertex_array(self._final, [(self._final_buf, "2f", "in_corner")])
+            set_uniform(self._final, "u_half_fov", math.radians(s.fov_deg / 2.0))
+            set_uniform(self._final, "u_dome_to_cube", _mat3(q.T @ dome_basis(s.tilt_deg)))
+            set_uniform(self._final, "u_cam_to_cube", _mat3(q.T))
             self._final["u_cube"].value = 0
             set_projector_uniforms(self._final, s)
         self._ready = True
@@ -167,17 +182,35 @@ class Renderer:
             self._draw(view)
         return self._out_fbo
 
-    def read(self, out: np.ndarray | None = None) -> np.ndarray:
-        """The last drawn frame as an ``(H, W, 3)`` uint8 array (row 0 = top)."""
+    @property
+    def draws_into_windows(self) -> bool:
+        """Whether :meth:`draw_into` can draw a frame straight into a window (the fisheye and
+        equirectangular projections; a perspective frame needs its own depth buffer)."""
+        return self.settings.projection != "perspective"
+
+    def draw_into(self, view: FrameView, framebuffer: Any, origin_px: tuple[int, int]) -> None:
+        """Draw the frame straight into ``framebuffer`` (a window's, rows bottom first), pixel
+        for pixel with the image's bottom-left corner at ``origin_px`` (x, y); the rest of it
+        is cleared black. The same pixels as :meth:`draw` (the final pass's pixel centres are
+        the same numbers), without the copy: nothing is left in :attr:`framebuffer`."""
+        if not self.draws_into_windows:
+            raise RenderError("draw_into: a perspective frame is drawn with draw() and blitted")
+        width, height = self.settings.output_size
+        x, y = origin_px
         with self.ctx:
-            self._setup()
-            return self._read(out)
+            self._draw(view, (framebuffer, (x, y, width, height)))
 
     @property
     def framebuffer(self) -> Any:
         """The moderngl framebuffer the frames are drawn into (row 0 = the image's top row)."""
         self._setup()
         return self._out_fbo
+
+    def read(self, out: np.ndarray | None = None) -> np.ndarray:
+        """The last drawn frame as an ``(H, W, 3)`` uint8 array (row 0 = top)."""
+        with self.ctx:
+            self._setup()
+            return self._read(out)
 
     def _read(self, out: np.ndarray | None) -> np.ndarray:
         width, height = self.settings.output_size
@@ -188,7 +221,7 @@ class Renderer:
         self._out_fbo.read_into(out, components=3, alignment=1)
         return out
 
-    def _draw(self, view: FrameView) -> None:
+    def _draw(self, view: FrameView, into: tuple[Any, tuple[int, int, int, int]] | None = None) -> None:
         self._setup()
         s = self.settings
         width, height = s.output_size
@@ -212,7 +245,7 @@ class Renderer:
             for face, _ in self._faces:
                 m = face_eye_matrix(face) @ self._cube_to_cam.T @ world_to_cam
                 self._draw_scene(self._cube.faces[face], m, (1.0, 1.0), scale)
-            self._resample(fade)
+            self._resample(fade, into)
 
     def _upload(self, view: FrameView, cam: np.ndarray) -> None:
         from domepilot.engine.render.markers import marker_rows, sprite_rows, trail_segments
@@ -308,14 +341,22 @@ class Renderer:
             if flag is not None:
                 set_uniform(prog, flag, int(tex is not None))
 
-    def _resample(self, fade: float) -> None:
+    def _resample(self, fade: float, into: tuple[Any, tuple[int, int, int, int]] | None = None) -> None:
         import moderngl
 
-        self._out_fbo.use()
+        if into is None:
+            target, (x, y, w, h), ydir = self._out_fbo, (0, 0, *self.settings.output_size), 1.0
+        else:
+            (target, (x, y, w, h)), ydir = into, -1.0
+        target.use()
+        target.clear(0.0, 0.0, 0.0, 1.0)
+        self.ctx.viewport = (x, y, w, h)
         self.ctx.disable(moderngl.DEPTH_TEST | moderngl.BLEND)
         self._cube.texture.use(0)
+        set_uniform(self._final, "u_origin", (float(x), float(y + h) if ydir < 0 else 0.0))
+        set_uniform(self._final, "u_ydir", ydir)
         self._final["u_fade"].value = fade
-        self._final_vao.render(moderngl.TRIANGLE_STRIP, vertices=4)
+        self._final_vao.render(self._final_mode, vertices=self._final_vertices)
 
     def _blend_fade(self, fade: float) -> None:
         import moderngl
@@ -344,6 +385,7 @@ class Renderer:
             if self._cube is not None:
                 self._cube.release()
                 self._final_vao.release()
+                self._final_buf.release()
                 self._final.release()
             else:
                 self._fade_vao.release()
