@@ -17,6 +17,7 @@ import numpy as np
 from domepilot.engine.camera import Pose
 from domepilot.engine.errors import CollisionError, NavigationStateError, NodeNotFoundError, SpecError
 from domepilot.engine.path.curves import DEFAULT_CURVE, CurveContext, get_curve
+from domepilot.engine.path.jump import JumpSegment
 from domepilot.engine.path.path import Path
 from domepilot.engine.path.perceived import nearby_bodies
 from domepilot.engine.path.segment import Segment
@@ -125,7 +126,7 @@ def unsafe_clearance(seg) -> dict | None:
     """For a segment of a curve that proves its clearance whose proved bound is not positive
     (it may enter a body): the body, the bound (m) and a message naming both; else None."""
     c = seg.geometry.clearance
-    if not get_curve(seg.curve).proves_clearance:
+    if getattr(seg, "jump", False) or not get_curve(seg.curve).proves_clearance:
         return None         # the thesis curves are kept as published; their report says so
     if c is None or not c.get("unrepaired") or _proved_m(seg.geometry) > 0.0:
         return None
@@ -180,7 +181,7 @@ def create_path(spec: Any, scene, start: Any = None, profile: Any = "monitor",
     def duration_rule(length_m: float) -> float:
         return default_duration_s(length_m, prof.duration_scale_s, prof.speed_scale)
 
-    segments = []
+    segments: list[Any] = []       # Segments and JumpSegments (duck-typed)
     for ins in parsed.instructions:
         name = ins.path_type or default_curve
         curve_type = get_curve(name, f"{ins.where}.PathType")
@@ -193,6 +194,11 @@ def create_path(spec: Any, scene, start: Any = None, profile: Any = "monitor",
             wp, _ = _target_waypoint(scene, wp_ins, previous, side)
             via.append(wp)
             previous = wp
+        if ins.duration_s == 0.0:
+            # Duration 0: an instant jump (OpenSpace's createPath); no curve is built or flown.
+            segments.append(JumpSegment(ins.index, label, current, end, ins.stop))
+            current = end
+            continue
         if via and not curve_type.accepts_waypoints:
             raise SpecError(f"{ins.where}.Waypoints: the {name} curve flies to one target only; "
                             f"use PathType 'Comfort' (the default) for several waypoints in one motion")

@@ -11,6 +11,7 @@ rate its time derivative. All figures are documented in docs/path_engine.md.
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 
@@ -180,8 +181,30 @@ def _time_true_s(flags: np.ndarray, dt: np.ndarray) -> float:
     return float(np.sum(0.5 * (flags[:-1].astype(float) + flags[1:]) * dt))
 
 
+def _jump_report(path: Any, seg: Any) -> dict[str, Any]:
+    """Figures for an instant jump (``Duration`` 0): no motion, the clearance of where it lands."""
+    idx = path.scene.relevant
+    at = np.array([seg.end.position_m, seg.end.position_m])
+    clearance, body, hits = polyline_clearance(at, idx.positions_m, idx.radii_m, idx if len(idx) > 256 else None)
+    out = {
+        "index": seg.index, "target": seg.target, "curve": seg.curve, "jump": True,
+        "collisions": len(hits), "collision_bodies": sorted(idx.nodes[i].id for i in hits),
+        "min_clearance_m": clearance, "min_clearance_body": idx.nodes[body].id if body >= 0 else None,
+        "length_m": 0.0, "duration_s": 0.0, "target_in_view_s": 0.0, "start_or_target_in_view_s": 0.0,
+        "arc_length_inversion_error_m": 0.0, "thesis_default_duration_s": 0.0,
+        "profile_default_duration_s": 0.0,
+    }
+    for key in ("max_angular_speed_deg_s", "max_angular_accel_deg_s2", "max_roll_deg", "max_roll_rate_deg_s",
+                "max_spin_deg_s", "max_speed_m_s", "max_size_change_per_s"):
+        out[key] = 0.0
+    out["end_lighting"] = end_lighting(path.scene, seg)
+    return out
+
+
 def segment_report(path, seg, fps: float) -> dict:
-    """Figures for one segment (see module docstring)."""
+    """Figures for one segment (see module docstring); an instant jump has its own."""
+    if getattr(seg, "jump", False):
+        return _jump_report(path, seg)
     n = max(int(math.ceil(seg.duration_s * fps)) + 1, MIN_SAMPLES)
     m = motion_series(seg, n, getattr(seg, "size_min_diameter_deg", SIZE_MIN_DIAMETER_DEG))
     dt = np.diff(m["t"])

@@ -5,7 +5,7 @@ single OpenSpace path instruction at the top level, as OpenSpace's ``createPath`
 (``src/navigation/path.cpp``: its ``StartState`` inside the instruction), in JSON, TOML or the
 Lua-table form (``{ TargetType = "Node", Target = "Earth", ... }``). Every error is a :class:`SpecError` whose
 message names the source, the instruction index and the key, e.g.
-``spec.json: Instructions[1].Duration: must be a positive number of seconds, got -3``.
+``spec.json: Instructions[1].Duration: must be 0 (an instant jump) or a positive number of seconds, got -3``.
 Scene-dependent checks (does the target exist?) happen when the path is built, with the same
 kind of message.
 """
@@ -222,8 +222,12 @@ def parse_instruction(data: Any, index: int, source: str, stop_at_targets: bool 
             raise SpecError(f"{where}.NavigationState: missing; TargetType 'NavigationState' needs one")
         kw["navigation_state"] = _navigation_state(data["NavigationState"], f"{where}.NavigationState")
     if "Duration" in data:
-        kw["duration_s"] = _number(data["Duration"], f"{where}.Duration", "a positive number of seconds",
-                                   positive=True, maximum=MAX_FLIGHT_S, minimum=_limits.MIN_TIME_STEP_S)
+        d = data["Duration"]
+        # OpenSpace's createPath: a duration of zero is an instant jump to the end state.
+        instant = isinstance(d, (int, float)) and not isinstance(d, bool) and d == 0
+        kw["duration_s"] = 0.0 if instant else _number(
+            d, f"{where}.Duration", "0 (an instant jump) or a positive number of seconds",
+            positive=True, maximum=MAX_FLIGHT_S, minimum=_limits.MIN_TIME_STEP_S)
     if "PathType" in data:
         from domepilot.engine.path.curves import get_curve
 
@@ -236,6 +240,9 @@ def parse_instruction(data: Any, index: int, source: str, stop_at_targets: bool 
         kw["use_target_up"] = flag
     kw["stop"] = _stop(data.get("Stop"), f"{where}.Stop", stop_at_targets)
     if "Waypoints" in data:
+        if kw.get("duration_s") == 0.0:
+            raise SpecError(f"{where}.Waypoints: an instruction with Duration 0 is an instant jump to its "
+                            "target and passes through no waypoints; give it a positive Duration")
         kw["waypoints"] = _waypoints(data["Waypoints"], where, kw.get("duration_s"))
     return Instruction(index, where, target_type, **kw)
 

@@ -65,7 +65,7 @@ def test_plan_summary_and_navstate_start(tmp_path, thesis_json):
 
 @pytest.mark.parametrize("content, needle", [
     ({"Instructions": [{"Target": "Moon"}, {"Target": "Mars", "Duration": -3}]},
-     "Instructions[1].Duration: must be a positive number of seconds, got -3"),
+     "Instructions[1].Duration: must be 0 (an instant jump) or a positive number of seconds, got -3"),
     ({"Instructions": [{"Target": "Mon"}]}, "Instructions[0].Target: unknown node 'Mon'; did you mean 'Moon'?"),
     ({"Instructions": [{"TargetType": "NavigationState", "NavigationState": {"Anchor": "Atlantis", "Position": [1, 2, 3]}}]},
      "Instructions[0].NavigationState.Anchor: unknown node 'Atlantis'"),

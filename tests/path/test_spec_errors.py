@@ -10,8 +10,8 @@ from domepilot.engine.path import create_path, load_spec
 
 
 @pytest.mark.parametrize("instruction, needle", [
-    ({"Target": "Moon", "Duration": -3}, "Instructions[0].Duration: must be a positive number of seconds, got -3"),
-    ({"Target": "Moon", "Duration": math.nan}, "Instructions[0].Duration: must be a positive number"),
+    ({"Target": "Moon", "Duration": -3}, "Instructions[0].Duration: must be 0 (an instant jump) or a positive number of seconds, got -3"),
+    ({"Target": "Moon", "Duration": math.nan}, "Instructions[0].Duration: must be 0 (an instant jump) or a positive number"),
     ({"Target": "Moon", "Duration": True}, "Instructions[0].Duration"),
     ({"Duration": 4}, "Instructions[0].Target: missing"),
     ({"Target": "Moon", "Height": 10, "Position": [1, 2, 3]}, "Instructions[0].Position: contradicts Height"),
@@ -36,7 +36,7 @@ def test_parse_errors_name_index_and_key(instruction, needle):
 def test_second_instruction_is_named(tmp_path):
     f = tmp_path / "spec.json"
     f.write_text(json.dumps({"Instructions": [{"Target": "Moon"}, {"Target": "Mars", "Duration": -3}]}))
-    with pytest.raises(SpecError, match=r"spec.json: Instructions\[1\].Duration: must be a positive number of seconds, got -3"):
+    with pytest.raises(SpecError, match=r"spec.json: Instructions\[1\].Duration: must be 0 \(an instant jump\) or a positive number of seconds, got -3"):
         load_spec(str(f))
 
 
@@ -85,3 +85,8 @@ def test_stop_behavior_is_checked_against_the_show_behaviours(name, needle):
     with pytest.raises(SpecError) as err:
         load_spec({"Instructions": [{"Target": "Moon", "Stop": {"Duration": 5, "Behavior": name}}]})
     assert needle in str(err.value)
+
+
+def test_duration_zero_with_waypoints_is_refused():
+    with pytest.raises(SpecError, match=r"Instructions\[0\]\.Waypoints: an instruction with Duration 0 is an instant jump"):
+        load_spec({"Instructions": [{"Target": "Saturn", "Duration": 0, "Waypoints": [{"Target": "Mars"}]}]})
