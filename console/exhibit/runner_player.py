@@ -48,7 +48,7 @@ from domepilot.console.exhibit.player import PartReport, PlayerStatus, ShowUnava
 from domepilot.console.exhibit.schedule import IdleBehaviour
 from domepilot.console.exhibit.showcache import LoadedShow, ShowCache
 from domepilot.devices.commands import CommandKind
-from domepilot.engine.behaviors.base import smootherstep
+from domepilot.engine.easing import smootherstep
 from domepilot.engine.errors import EngineError
 
 log = logging.getLogger("exhibit")

@@ -47,8 +47,8 @@ from domepilot.devices.commands import Command, CommandKind
 from domepilot.devices.lockout import GoLockout
 from domepilot.engine.behaviors import Behavior, BehaviorContext, start_behavior
 from domepilot.engine.camera import Pose
+from domepilot.engine.easing import smootherstep
 from domepilot.engine.ephemeris import clamp_to_range, valid_range_tdb_s
-from domepilot.engine.path.orientation import smootherstep
 
 
 @dataclass(frozen=True)

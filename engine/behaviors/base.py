@@ -23,26 +23,13 @@ from typing import Any, ClassVar
 import numpy as np
 
 from domepilot.engine.camera import Pose
+from domepilot.engine.easing import SMOOTHERSTEP_PEAK_SLOPE, smootherstep, smootherstep_integral
 from domepilot.engine.ephemeris import clamp_to_range
 from domepilot.engine.errors import BehaviorParamError
 from domepilot.limits import MAX_EASE_S, MAX_PERIOD_S, MIN_TIME_STEP_S
 from domepilot.values import is_real, is_vec3
 
-# Peak of d/dx smootherstep(x): the ramp's rate of change peaks at 15/8 of its mean.
-SMOOTHERSTEP_PEAK_SLOPE = 15.0 / 8.0
 DEFAULT_EASE_S = 2.0
-
-
-def smootherstep(x: float) -> float:
-    """C2 ramp 0 -> 1 on [0, 1], clamped outside."""
-    x = min(max(x, 0.0), 1.0)
-    return x * x * x * (x * (6.0 * x - 15.0) + 10.0)
-
-
-def smootherstep_integral(x: float) -> float:
-    """Integral of :func:`smootherstep` from 0 to ``x`` (x clamped to [0, 1]; 0.5 at 1)."""
-    x = min(max(x, 0.0), 1.0)
-    return x ** 4 * (x * x - 3.0 * x + 2.5)
 
 
 class Envelope:

@@ -24,10 +24,10 @@ from domepilot.engine.behaviors.base import (
     Param,
     common_params,
     rate_from_params,
-    smootherstep,
 )
 from domepilot.engine.camera import Pose
 from domepilot.engine.dome import dome_axes_local, dome_to_local, local_to_dome
+from domepilot.engine.easing import smootherstep
 
 DEFAULT_PERIOD_S = 60.0
 DEFAULT_ELEVATION_DEG = 30.0

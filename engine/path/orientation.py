@@ -26,6 +26,7 @@ import numpy as np
 import numpy.typing as npt
 from scipy.spatial.transform import Rotation, RotationSpline, Slerp
 
+from domepilot.engine import easing
 from domepilot.engine.camera import (
     angle_between,
     any_perpendicular,
@@ -48,24 +49,11 @@ _Phi = TypeVar("_Phi", np.float64, FloatArray)
 _SAME_ROLL_RAD = 1e-9
 
 
-def smootherstep(x: npt.ArrayLike) -> FloatArray:
-    """C2 ease 0 -> 1 on [0, 1] (clamped outside)."""
-    c = np.clip(np.asarray(x, dtype=np.float64), 0.0, 1.0)
-    out: FloatArray = c * c * c * (c * (6.0 * c - 15.0) + 10.0)
-    return out
-
-
-def _smootherstep_one(x: float) -> float:
-    """:func:`smootherstep` of one value in Python floats (the same bits)."""
-    x = min(max(x, 0.0), 1.0)
-    return x * x * x * (x * (6.0 * x - 15.0) + 10.0)
-
-
 def _held_weight_one(f: float, hold: float) -> float:
     """:func:`held_weight` of one fraction in Python floats (the same bits)."""
     if hold <= 0.0:
         return min(max(f, 0.0), 1.0)
-    return _smootherstep_one((f - hold) / (1.0 - 2.0 * hold))
+    return easing.smootherstep((f - hold) / (1.0 - 2.0 * hold))
 
 
 # Three-vector helpers on tuples of Python floats, the operations of engine.camera's dot, cross
@@ -94,7 +82,7 @@ def held_weight(f: npt.ArrayLike, hold: float) -> FloatArray:
     if hold <= 0.0:
         clipped: FloatArray = np.clip(np.asarray(f, dtype=np.float64), 0.0, 1.0)
         return clipped
-    return smootherstep((np.asarray(f, dtype=float) - hold) / (1.0 - 2.0 * hold))
+    return easing.smootherstep_array((np.asarray(f, dtype=float) - hold) / (1.0 - 2.0 * hold))
 
 
 @dataclass(frozen=True, eq=False)
@@ -225,7 +213,7 @@ class AimOrientation(OrientationModel):
         f = np.clip(np.atleast_1d(np.asarray(f, dtype=float)), 0.0, 1.0)
         b = self.breaks
         k = np.clip(np.searchsorted(b, f, side="right") - 1, 0, len(b) - 2)
-        w = smootherstep((f - b[k]) / (b[k + 1] - b[k]))[:, None]
+        w = easing.smootherstep_array((f - b[k]) / (b[k + 1] - b[k]))[:, None]
         a = np.where(frame[:, None] == 0, self.aims[0][k], self.aims[1][k])
         c = np.where(frame[:, None] == 0, self.aims[0][k + 1], self.aims[1][k + 1])
         out: FloatArray = a + w * (c - a)
@@ -258,7 +246,7 @@ class AimOrientation(OrientationModel):
         b, aims = self._tables
         fc = min(max(f, 0.0), 1.0)
         k = min(max(bisect_right(b, fc) - 1, 0), len(b) - 2)
-        w = _smootherstep_one((fc - b[k]) / (b[k + 1] - b[k]))
+        w = easing.smootherstep((fc - b[k]) / (b[k + 1] - b[k]))
         pts = aims[0] if frame == 0 else aims[1]
         a, c = pts[k], pts[k + 1]
         fwd = (a[0] + w * (c[0] - a[0]) - float(offset_m[0]), a[1] + w * (c[1] - a[1]) - float(offset_m[1]),
@@ -403,21 +391,21 @@ class ComfortOrientation(OrientationModel):
         basis = _basis(up, h)   # the same azimuth frame for all three turns
         if isinstance(look_e, tuple):
             look_big, look_node = look_e
-            w_node = smootherstep((tau - AIM_START) / (AIM_END - AIM_START))
+            w_node = easing.smootherstep_array((tau - AIM_START) / (AIM_END - AIM_START))
             look_e = _turn(look_big, look_node, w_node, up, h, 0.0, basis)
         # The start view is held as a fixed direction (no tracking of the start node): a camera
         # leaving sideways past the body it looked at swept its view with the body's bearing
         # (Earth -> Curiosity: 19 deg/s at 11 % of the flight, 2.1 x the thesis duration).
         a = np.broadcast_to(self.f0, (n, 3))
         b = _turn(look_e, np.broadcast_to(self.f1, (n, 3)),
-                  smootherstep((tau - 1.0 + self.arrive) / self.arrive), up, h, 0.0, basis)
+                  easing.smootherstep_array((tau - 1.0 + self.arrive) / self.arrive), up, h, 0.0, basis)
         return a, b, up, basis
 
     def forward(self, tau: np.ndarray, offsets_m: np.ndarray, frame: np.ndarray) -> np.ndarray:
         """View directions (n, 3) at time fractions ``tau``."""
         tau = np.atleast_1d(np.asarray(tau, dtype=float))
         a, b, up, basis = self._phases(tau, offsets_m, frame)
-        w = smootherstep((tau - SWITCH_START) / (SWITCH_END - SWITCH_START))
+        w = easing.smootherstep_array((tau - SWITCH_START) / (SWITCH_END - SWITCH_START))
         return _turn(a, b, w, up, self._helper, self._centre(tau), basis)
 
     def rotation(self, f: npt.ArrayLike, offsets_m: np.ndarray, frame: np.ndarray) -> Rotation:
@@ -455,12 +443,12 @@ class ComfortOrientation(OrientationModel):
         if self.end_big is not None:
             big = self._big_3
             look_big = _unit3((node[0] + big[0] - p[0], node[1] + big[1] - p[1], node[2] + big[2] - p[2]))
-            w_node = _smootherstep_one((tau - AIM_START) / (AIM_END - AIM_START))
+            w_node = easing.smootherstep((tau - AIM_START) / (AIM_END - AIM_START))
             look_e = _turn_one(look_big, look_e, w_node, up, 0.0, basis)
         a = f0
-        b = _turn_one(look_e, f1, _smootherstep_one((tau - 1.0 + self.arrive) / self.arrive), up, 0.0,
+        b = _turn_one(look_e, f1, easing.smootherstep((tau - 1.0 + self.arrive) / self.arrive), up, 0.0,
                       basis)
-        w = _smootherstep_one((tau - SWITCH_START) / (SWITCH_END - SWITCH_START))
+        w = easing.smootherstep((tau - SWITCH_START) / (SWITCH_END - SWITCH_START))
         centre = (self.switch_centre if self._centre_taus is None or self._centre_rad is None
                   else float(np.interp(tau, self._centre_taus, self._centre_rad)))
         fwd = _turn_one(a, b, w, up, centre, basis)
@@ -473,7 +461,7 @@ class ComfortOrientation(OrientationModel):
 def _pole_weight(fwd: np.ndarray, up: np.ndarray) -> np.ndarray:
     """1 within ``POLE_FULL_DEG`` of either pole of ``up``, 0 beyond ``POLE_FREE_DEG`` (C2 between)."""
     off_pole = np.degrees(np.arccos(np.clip(np.abs(dot(fwd, up)), 0.0, 1.0)))
-    weight: FloatArray = 1.0 - smootherstep((off_pole - POLE_FULL_DEG) / (POLE_FREE_DEG - POLE_FULL_DEG))
+    weight: FloatArray = 1.0 - easing.smootherstep_array((off_pole - POLE_FULL_DEG) / (POLE_FREE_DEG - POLE_FULL_DEG))
     return weight
 
 
@@ -545,8 +533,8 @@ def _turn_one(a: Vec3, b: Vec3, w: float, up: Vec3, centre: float, basis: tuple[
     el_a = float(np.arcsin(min(max(_dot3(a, up), -1.0), 1.0)))
     az_b = float(np.arctan2(_dot3(b, e2), _dot3(b, e1)))
     el_b = float(np.arcsin(min(max(_dot3(b, up), -1.0), 1.0)))
-    g = (_smootherstep_one(float(np.cos(el_a)) / _POLE_COS)
-         * _smootherstep_one(float(np.cos(el_b)) / _POLE_COS))
+    g = (easing.smootherstep(float(np.cos(el_a)) / _POLE_COS)
+         * easing.smootherstep(float(np.cos(el_b)) / _POLE_COS))
     az = az_a + w * float(_wrap(az_b - az_a, centre))
     el = el_a + w * (el_b - el_a)
     c, ca, sa, se = float(np.cos(el)), float(np.cos(az)), float(np.sin(az)), float(np.sin(el))
@@ -612,7 +600,7 @@ def _turn(a: FloatArray, b: FloatArray, w: FloatArray, up: FloatArray, helper: F
     # At the pole (looking along the up reference, e.g. straight down at the node just left) an
     # azimuth is noise that flips by half a turn as the camera passes over. Near it, blend the
     # level pan into a great-circle turn (slerp of the directions), which has no pole.
-    g = smootherstep(np.cos(el_a) / _POLE_COS) * smootherstep(np.cos(el_b) / _POLE_COS)
+    g = easing.smootherstep_array(np.cos(el_a) / _POLE_COS) * easing.smootherstep_array(np.cos(el_b) / _POLE_COS)
     az = az_a + w * _wrap(az_b - az_a, centre)
     el = el_a + w * (el_b - el_a)
     c = np.cos(el)[:, None]

@@ -16,30 +16,19 @@ So the travelled distance is an exact function of time: ``s(0) = 0``, ``s(T) = L
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import TypeVar
 
 import numpy as np
 import numpy.typing as npt
 
+from domepilot.engine.easing import (
+    smootherstep_poly,
+    smootherstep_poly_derivative,
+    smootherstep_poly_integral,
+)
+
 DEFAULT_EASE = 0.25  # fraction of the duration spent accelerating (and the same decelerating)
 
 FloatArray = npt.NDArray[np.float64]
-# The polynomials run on arrays (the profile) and on Python floats (one frame's worth).
-_X = TypeVar("_X", float, FloatArray)
-
-
-def _smootherstep(x: _X) -> _X:
-    return x * x * x * (x * (6.0 * x - 15.0) + 10.0)
-
-
-def _smootherstep_integral(x: _X) -> _X:
-    """Integral of :func:`_smootherstep` from 0 to ``x``."""
-    x2 = x * x
-    return x2 * x2 * (x * (x - 3.0) + 2.5)
-
-
-def _smootherstep_derivative(x: _X) -> _X:
-    return 30.0 * x * x * (x - 1.0) * (x - 1.0)
 
 
 @dataclass(frozen=True, eq=False)
@@ -64,8 +53,8 @@ class TransferFunction:
         out = np.ones_like(tau)
         lo = tau < a
         hi = tau > 1.0 - a
-        out[lo] = _smootherstep(tau[lo] / a)
-        out[hi] = _smootherstep((1.0 - tau[hi]) / a)
+        out[lo] = smootherstep_poly(tau[lo] / a)
+        out[hi] = smootherstep_poly((1.0 - tau[hi]) / a)
         return out
 
     def dg(self, tau: npt.ArrayLike) -> FloatArray:
@@ -75,8 +64,8 @@ class TransferFunction:
         out = np.zeros_like(tau)
         lo = tau < a
         hi = tau > 1.0 - a
-        out[lo] = _smootherstep_derivative(tau[lo] / a) / a
-        out[hi] = -_smootherstep_derivative((1.0 - tau[hi]) / a) / a
+        out[lo] = smootherstep_poly_derivative(tau[lo] / a) / a
+        out[hi] = -smootherstep_poly_derivative((1.0 - tau[hi]) / a) / a
         return out
 
     def _phases(self, tau: npt.ArrayLike) -> tuple[FloatArray, float, npt.NDArray[np.bool_],
@@ -92,10 +81,10 @@ class TransferFunction:
         """Integral of ``g`` from 0 to ``tau`` (closed form); ``G(1) == total`` exactly."""
         tau, a, lo, mid, hi = self._phases(tau)
         out = np.empty_like(tau)
-        out[lo] = a * _smootherstep_integral(tau[lo] / a)
+        out[lo] = a * smootherstep_poly_integral(tau[lo] / a)
         out[mid] = 0.5 * a + (tau[mid] - a)
         # Written from the far end so that tau = 1 gives exactly ``total``.
-        out[hi] = self.total - a * _smootherstep_integral((1.0 - tau[hi]) / a)
+        out[hi] = self.total - a * smootherstep_poly_integral((1.0 - tau[hi]) / a)
         return out
 
     def fraction(self, tau: npt.ArrayLike) -> FloatArray:
@@ -108,9 +97,9 @@ class TransferFunction:
         tau = min(max(float(tau), 0.0), 1.0)
         a = self.ease
         if tau < a:
-            g = a * _smootherstep_integral(tau / a)
+            g = a * smootherstep_poly_integral(tau / a)
         elif tau > 1.0 - a:
-            g = self.total - a * _smootherstep_integral((1.0 - tau) / a)
+            g = self.total - a * smootherstep_poly_integral((1.0 - tau) / a)
         else:
             g = 0.5 * a + (tau - a)
         return g / self.total
@@ -120,9 +109,9 @@ class TransferFunction:
         tau = min(max(float(tau), 0.0), 1.0)
         a = self.ease
         if tau < a:
-            r = self.total - a * _smootherstep_integral(tau / a)
+            r = self.total - a * smootherstep_poly_integral(tau / a)
         elif tau > 1.0 - a:
-            r = a * _smootherstep_integral((1.0 - tau) / a)
+            r = a * smootherstep_poly_integral((1.0 - tau) / a)
         else:
             r = (1.0 - 0.5 * a) - tau
         return r / self.total
@@ -132,9 +121,9 @@ class TransferFunction:
         near the end (a 1e22 m path still resolves the last metres)."""
         tau, a, lo, mid, hi = self._phases(tau)
         out = np.empty_like(tau)
-        out[lo] = self.total - a * _smootherstep_integral(tau[lo] / a)
+        out[lo] = self.total - a * smootherstep_poly_integral(tau[lo] / a)
         out[mid] = (1.0 - 0.5 * a) - tau[mid]
-        out[hi] = a * _smootherstep_integral((1.0 - tau[hi]) / a)
+        out[hi] = a * smootherstep_poly_integral((1.0 - tau[hi]) / a)
         return out / self.total
 
 

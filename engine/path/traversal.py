@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from domepilot.engine.path.orientation import smootherstep
+from domepilot.engine.easing import smootherstep
 from domepilot.engine.path.path import Path, PathPose
 from domepilot.engine.path.segment import Segment
 from domepilot.engine.path.spec import StopKind

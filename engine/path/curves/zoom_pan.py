@@ -54,6 +54,7 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from domepilot.engine.camera import any_perpendicular, forward_of, look_at_rotation, normalize, slerp, up_of
+from domepilot.engine.easing import smootherstep_with_slope
 from domepilot.engine.path.bezier import END, START, TaggedPoints, pieces_from_bezier_points
 from domepilot.engine.path.certify import ends_inside, required_clearance_m, spline_check
 from domepilot.engine.path.curves.base import Curve, CurveContext, CurveGeometry, register_curve
@@ -181,12 +182,6 @@ def perceived_length(u_m: np.ndarray, w_m: np.ndarray, rho: float = RHO) -> floa
 
 # -- blending at the ends -----------------------------------------------------------------------
 
-def _smootherstep(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """(smootherstep, its derivative) on [0, 1], clamped outside."""
-    x = np.clip(np.asarray(x, float), 0.0, 1.0)
-    return x * x * x * (x * (6.0 * x - 15.0) + 10.0), 30.0 * x * x * (1.0 - x) ** 2
-
-
 @dataclass(frozen=True, eq=False)
 class EndBlend:
     """Weights of the optimal path near the ends: 0 at the end, 1 from ``span_s`` in (smootherstep)."""
@@ -200,12 +195,12 @@ class EndBlend:
 
     def start(self, s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(weight, d weight / ds) of the optimal path over the given start direction."""
-        v, dv = _smootherstep(np.asarray(s, float) / self.span_s)
+        v, dv = smootherstep_with_slope(np.asarray(s, float) / self.span_s)
         return v, dv / self.span_s
 
     def end(self, s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(weight, d weight / ds) of the optimal path over the given end direction."""
-        v, dv = _smootherstep((self.length_s - np.asarray(s, float)) / self.span_s)
+        v, dv = smootherstep_with_slope((self.length_s - np.asarray(s, float)) / self.span_s)
         return v, -dv / self.span_s
 
 
