@@ -36,6 +36,10 @@ class PlayerStatus:
     the cue reached (0-based) and ``waiting_for_go`` True at a stop that waits for GO.
     ``parts``: faults and recoveries of the player's own parts since the last tick; ``down``:
     the parts that are down now, waiting for their restart (the show goes on without them).
+    ``passed``: the controller states (``devices.commands.STATE_NAMES``, with the cue index)
+    the show went through since the last tick, in order, the last one the state now; a flight
+    shorter than a tick goes standby -> flying -> standby between two ticks, and a box that
+    presses GO on entering standby must see it leave. Empty: ``state`` is all there is to tell.
     """
 
     activity: str
@@ -45,6 +49,7 @@ class PlayerStatus:
     finished: bool = False
     parts: tuple[PartReport, ...] = ()
     down: tuple[str, ...] = ()
+    passed: tuple[tuple[str, int | None], ...] = ()
 
 
 class ShowPlayer(Protocol):

@@ -14,7 +14,11 @@
 - ``go_dark`` (and a STOP): the picture fades to black over ``fade_s``, the camera still
   moving, then everything is released. Starting a show or the idle fades in from black.
 - ``tick``: advances whatever plays to the supervisor's clock and, with an output, offers a
-  frame when one is due at the output's frame rate.
+  frame when one is due at the output's frame rate. Its status tells the controllers' state as
+  ``domepilot play`` does (a stop that waits for GO is ``standby``), and ``passed`` lists every
+  state the show went through since the last tick, from the runner's state events: a flight
+  shorter than a tick leaves standby and is back in it by the next tick, and a box that presses
+  GO on entering standby must see it leave.
 
 Each runner gets the cached preflight's flights (flown where a cue starts as planned) and plans
 the next flight ahead in a worker thread while the camera rests; a runner the player lets go is
@@ -101,6 +105,8 @@ class RunnerPlayer:
         self._next_frame_s: float | None = None
         self._dark_frame_written = False
         self._reports: list[PartReport] = []
+        self._lamp_runner: Any = None       # the runner whose states go to the controllers
+        self._passed: list[tuple[str, int | None]] = []
 
     # -- the ShowPlayer interface ---------------------------------------------------------------
 
@@ -109,13 +115,18 @@ class RunnerPlayer:
         self._now_s = now_s
         loaded = self.cache.get(show)          # ShowUnavailable: nothing has changed yet
         cue = min(max(int(from_cue), 0), len(loaded.show.cues) - 1)
+        before = self._lamp_runner, self._passed
         try:
-            runner = self._start_runner(loaded, cue, now_s)
+            runner = self._start_runner(loaded, cue, now_s, lamps=True)
         except (ConsoleError, EngineError) as exc:
             # the show's own data (a flight that cannot be planned from this cue): a restart
             # would fail the same way
+            self._lamp_runner, self._passed = before
             raise ShowUnavailable(f"{show}: cannot start at cue {cue}: {exc}") from None
-        self._drop_sources()
+        except BaseException:
+            self._lamp_runner, self._passed = before
+            raise
+        self._drop_sources()      # the runner before, if any (not the new one's states)
         self.runner, self.offset, self.show_path = runner, cue, Path(show)
         self.mode = "show"
         self._fade_in(now_s)
@@ -174,11 +185,13 @@ class RunnerPlayer:
         if self.output_factory is not None:
             self._output_frame(now_s)
         reports, self._reports = tuple(self._reports), []
+        passed, self._passed = tuple(self._passed), []
         down = ("renderer",) if self.output_factory is not None and self.output is None \
             and self._output_restart_s is not None and self._output_recovering else ()
-        if reports or down:
+        if reports or down or passed:
             status = PlayerStatus(status.activity, status.state, status.cue_index,
-                                  status.waiting_for_go, status.finished, reports, down)
+                                  status.waiting_for_go, status.finished, reports, down,
+                                  passed if status.activity == "show" else ())
         return status
 
     def close(self) -> None:
@@ -198,7 +211,7 @@ class RunnerPlayer:
             behavior = self.runner.behavior
             finished = frame.state is State.FINISHED and (behavior is None or behavior.at_rest)
             status = PlayerStatus(
-                "show", frame.state.value, self.offset + frame.cue_index,
+                "show", _lamp_state(self.runner), self.offset + frame.cue_index,
                 waiting_for_go=self.runner.awaiting_go and frame.state is not State.FINISHED,
                 finished=finished)
             if finished:
@@ -247,8 +260,9 @@ class RunnerPlayer:
         else:
             self._idle_wait_s = None
 
-    def _start_runner(self, loaded: LoadedShow, cue: int, now_s: float):
-        """A runner for ``loaded`` from cue ``cue``, its first GO given."""
+    def _start_runner(self, loaded: LoadedShow, cue: int, now_s: float, *, lamps: bool = False):
+        """A runner for ``loaded`` from cue ``cue``, its first GO given. With ``lamps`` its
+        state changes from that GO on are kept for the controllers (:attr:`PlayerStatus.passed`)."""
         from domepilot.console.runner import EventLog, ShowRunner
 
         show = loaded.from_cue(cue)
@@ -256,6 +270,11 @@ class RunnerPlayer:
         events.subscribe(self._on_event)
         runner = ShowRunner(show, loaded.scene, loaded.profile, clock=lambda: self._now_s,
                             events=events, plans=loaded.plans_from(cue), plan_ahead=True)
+        if lamps:
+            # subscribed after the runner is built: its first standby, before the exhibit's own
+            # GO, is not a state the boxes should act on
+            self._lamp_runner, self._passed = runner, []
+            events.subscribe(lambda record: self._on_state(runner, cue, record))
         try:
             outcome = runner.command(CommandKind.GO, source="exhibit", t_mono_s=now_s)
             if not outcome.accepted:
@@ -275,7 +294,16 @@ class RunnerPlayer:
             log.debug("runner state %s -> %s (%s)", record.get("from"), record.get("to"),
                       record.get("reason", ""))
 
+    def _on_state(self, runner: Any, offset: int, record: dict) -> None:
+        """Keep a state change of the show's runner for the controllers."""
+        if record["event"] != "state" or runner is not self._lamp_runner:
+            return
+        self._passed.append((_lamp_state(runner), offset + runner.cue_index))
+
     def _close_runner(self) -> None:
+        if self.runner is self._lamp_runner:
+            self._lamp_runner = None
+            self._passed = []
         runner, self.runner = self.runner, None
         if runner is not None:
             runner.close()
@@ -371,3 +399,13 @@ class RunnerPlayer:
                 output.close()
             except Exception as exc:  # noqa: BLE001 - it is being replaced anyway
                 log.warning("renderer close failed: %r", exc)
+
+
+def _lamp_state(runner: Any) -> str:
+    """The state the controllers are told: ``standby`` wherever only a GO moves the show on (as
+    ``domepilot play`` tells them), else the runner's state."""
+    from domepilot.console.runner import State
+
+    if runner.awaiting_go and runner.state is not State.FINISHED:
+        return "standby"
+    return str(runner.state.value)

@@ -337,6 +337,8 @@ class Supervisor:
         if status.cue_index is not None and status.cue_index != cur.cue_index:
             cur.cue_index = status.cue_index
             self._dirty = True
+        for state, cue_index in status.passed:   # every state the show went through, in order
+            self._push_state(state, cue_index)
         if status.state:
             self._push_state(status.state, status.cue_index)
         if status.finished or status.activity != "show":

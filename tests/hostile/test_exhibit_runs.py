@@ -177,3 +177,53 @@ def test_dry_run_refuses_an_unknown_profile_option_naming_the_option(capsys, tmp
     assert "--profile dome-nonesuch" in err and "unknown display profile" in err, err
     assert "show[0]" not in err                  # the option is wrong, not the schedule's show
     assert not (tmp_path / "st").exists()
+
+
+# -- automatic boxes in the exhibit: every state the show passes through reaches them ------------
+
+SUB_FRAME_SHOW = (
+    'title = "sub-frame"\nstart = "Earth"\n'
+    # the exhibit's own GO, a 1 ms flight: standby again before the next tick
+    '[[cue]]\nname = "Blink"\nflight = { target = "Earth", height_m = 2e7, duration_s = 0.001 }\n'
+    # a timed stop: standby for cue 2 when it ends ...
+    '[[cue]]\nname = "Moon"\nflight = { target = "Moon", duration_s = 2.0 }\nstop = { duration_s = 1.0 }\n'
+    # ... and GO, a 1 ms flight, a stop until GO: standby at cue 2 again within one tick
+    '[[cue]]\nname = "Blink again"\nflight = { target = "Moon", height_m = 2e7, duration_s = 0.001 }\n'
+    '[[cue]]\nname = "Home"\nflight = { target = "Earth", duration_s = 2.0 }\n')
+
+
+@pytest.mark.timeout(120)
+@pytest.mark.parametrize("box", ["virtual://x?auto=standby", "script"])
+def test_a_flight_shorter_than_a_tick_does_not_stall_an_automatic_box_in_the_exhibit(
+        capsys, tmp_path, monkeypatch, box):
+    from domepilot.console.exhibit import controls as controls_module
+
+    (tmp_path / "sub.toml").write_text(SUB_FRAME_SHOW, encoding="utf-8")
+    schedule = tmp_path / "day.toml"
+    # no auto-GO in the time the test runs: only the box moves the show on
+    schedule.write_text('timezone = "UTC"\nauto_go_s = 1000\n[[show]]\nname = "sub"\nshow = "sub.toml"\n'
+                        'at = ["10:00"]\n', encoding="utf-8")
+    if box == "script":
+        script = tmp_path / "go.toml"
+        script.write_text('[[press]]\non_state = "standby"\nafter_s = 0.5\ncommand = "go"\n', encoding="utf-8")
+        box = f"script://{script}"
+    opened = []
+    real_open = controls_module.open_controller
+
+    def keep(url, mapping=None):                 # the real box, kept to read what it was told
+        opened.append(real_open(url, mapping))
+        return opened[-1]
+
+    monkeypatch.setattr(controls_module, "open_controller", keep)
+    state = tmp_path / "st"
+    # 4x: the box presses 0.5 s of real time (2 s of schedule) after each standby
+    status, _, err = run_cli(capsys, ["exhibit", schedule, "--clock", "virtual", "--speed", "4",
+                                      "--start", "2026-12-19T09:59:58", "--until", "2026-12-19T10:00:30",
+                                      "--controller", box, "--state-dir", state])
+    assert status == 0, err
+    doc = json.loads((state / "state.json").read_text(encoding="utf-8"))
+    assert doc["counts"].get("shows_run") == 1 and doc["current"] is None, doc
+    told = [s for s in opened[0].states]
+    assert told == [("idle", None), ("flying", 0), ("standby", 0), ("flying", 1), ("holding", 1),
+                    ("standby", 2), ("flying", 2), ("standby", 2), ("flying", 3), ("standby", 3),
+                    ("finished", 3), ("idle", None)], told
