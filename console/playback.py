@@ -74,14 +74,15 @@ class PlaybackResult:
 
 def play_loop(runner, stream, clock, *, fps: float, virtual: bool, events=None,
               on_frame: Callable[[int, object], None] | None = None, output=None,
-              max_seconds: float | None = None, pacer=None) -> PlaybackResult:
+              max_seconds: float | None = None, pacer=None, guard=None) -> PlaybackResult:
     """Run ``runner`` until the show is finished (and its last behaviour at rest).
 
     ``clock`` is ``time.monotonic`` for real time or a ``VirtualClock`` when ``virtual``.
     ``output`` (``draw(index, frame)`` then ``present()``, e.g. console.output.RunnerOutput)
     gets every frame; in real time each frame is ticked for the instant it will be shown
     (console.output.pacing.LivePacer, or ``pacer``), drawn, held until that instant and shown.
-    ``on_frame(index, frame)`` is called after the draw.
+    ``on_frame(index, frame)`` is called after the draw. ``guard`` (console.operator.EscapeGuard)
+    holds back a first Esc: STOP from Esc needs a second press within 2 s.
     """
     from domepilot.console.output.pacing import LivePacer
     from domepilot.console.runner import State
@@ -106,7 +107,8 @@ def play_loop(runner, stream, clock, *, fps: float, virtual: bool, events=None,
     while True:
         instant = None if virtual else pacer.next_instant()
         for command in stream.poll():
-            runner.command(command)
+            if guard is None or guard.admit(command):
+                runner.command(command)
         if events is not None:
             for notice in stream.notices():
                 write_notice(events, clock(), notice)
@@ -133,6 +135,6 @@ def play_loop(runner, stream, clock, *, fps: float, virtual: bool, events=None,
             if runner.awaiting_go:
                 # Only the operator moves the show on: wait for a command, one frame in real time.
                 command = stream.get(timeout_s=dt_s)
-                if command is not None:
+                if command is not None and (guard is None or guard.admit(command)):
                     runner.command(command)
             clock.advance(dt_s)

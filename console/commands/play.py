@@ -105,7 +105,7 @@ def run(args: argparse.Namespace) -> int:
             if record["event"] == "state":
                 _say(f"{record['to']:<9} cue {record.get('cue', 0) + 1} {record.get('cue_name', '')!r}"
                      f" ({record.get('reason', '')})")
-            elif record["event"] in ("ignored", "rejected", "note", "notice", "unmapped"):
+            elif record["event"] in ("ignored", "rejected", "note", "notice", "unmapped", "confirm"):
                 _say(f"{record['event']}: {record.get('reason', '')}")
             elif record["event"] == "output":
                 extra = record.get("reason") or record.get("gl_renderer") or record.get("where") or ""
@@ -125,12 +125,16 @@ def run(args: argparse.Namespace) -> int:
                                 vsync=not args.no_vsync).open()
             output = RunnerOutput(layer, scene, captures)
 
-        from domepilot.console.operator import start_operator_view
+        from domepilot.console.operator import EscapeGuard, start_operator_view
 
+        # Esc is STOP, but only on a second press within 2 s (a reflex or a clicker's Esc
+        # does not end the show); X stops at once.
+        guard = EscapeGuard(clock, events)
         view = start_operator_view(show, runner, stream, events, plans=plans, profile=profile, fps=fps,
-                                   virtual=virtual, say=_say)
+                                   virtual=virtual, say=_say, guard=guard)
         result = play_loop(runner, stream, clock, fps=fps, virtual=virtual, events=events,
-                           output=output, on_frame=view.frame, max_seconds=args.max_seconds)
+                           output=output, on_frame=view.frame, max_seconds=args.max_seconds,
+                           guard=guard)
         frames = f"{result.frames} frames" + (f" ({result.late} late, {result.dropped} dropped)"
                                               if not virtual else "")
         if result.status == 0:

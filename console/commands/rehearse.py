@@ -1,10 +1,12 @@
 """`domepilot rehearse SHOW`: laptop rehearsal in a preview window, the keyboard as the button box.
 
-The window shows the renderer's frames (the dome fisheye as it will look, or a monitor view) and
-a status panel. Keys: Space/PageDown GO, P pause toggle, S skip, B blackout, Backspace/PageUp
-back, Esc stop, 1-9 jump to a cue, R rehearse the cue again, Shift+1/2/4 time speed, Q quit;
-mouse drag orbits the camera during a hold. Controllers given with ``--controller`` work too.
-``--script FILE --screenshot OUT --exit-after-s S`` runs it unattended (tests, README pictures).
+The window is the output layer's live window (the same GL path as ``play --output window:WxH``):
+the renderer's frames (the dome fisheye as it will look, or a monitor view) with the status panel
+beside them. Keys: Space/PageDown GO, P pause toggle, S skip, B blackout, Backspace/PageUp back,
+Esc twice within 2 s stop, 1-9 jump to a cue, R rehearse the cue again, Shift+1/2/4 time speed,
+Q quit; mouse drag orbits the camera during a hold. Controllers given with ``--controller`` work
+too. ``--script FILE --screenshot OUT --exit-after-s S`` runs it unattended (tests, README
+pictures); ``--fast`` runs it on a virtual clock, frame for frame as ``render`` draws.
 See docs/rehearsal.md.
 """
 
@@ -35,8 +37,13 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--fps", type=float, default=None, help="frame rate (default: the profile's, at most 30)")
     p.add_argument("--script", metavar="FILE", default=None,
                    help="TOML file of scripted key presses, commands and drags ([[step]] at_s = ...)")
-    p.add_argument("--screenshot", metavar="FILE", default=None,
-                   help="save the window to FILE (PNG) when the rehearsal ends")
+    p.add_argument("--screenshot", metavar="[N:]FILE", action="append", default=[],
+                   help="save the window to FILE (PNG) when the rehearsal ends, or after frame N "
+                        "(repeatable)")
+    p.add_argument("--fast", action="store_true",
+                   help="virtual clock: 1/fps s of show time per frame, as fast as it draws "
+                        "(script times and --exit-after-s on that clock; tests, pictures)")
+    p.add_argument("--no-vsync", action="store_true", help="do not wait for the display's refresh")
     p.add_argument("--exit-after-s", type=float, default=None, metavar="S",
                    help="end the rehearsal after S seconds of real time")
     p.add_argument("--status", metavar="FILE", default=None,
@@ -48,6 +55,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 def run(args: argparse.Namespace) -> int:
     from domepilot.console.commands._common import load_profile_option
     from domepilot.console.errors import ConsoleError
+    from domepilot.console.output import display_available
     from domepilot.console.rehearse import RehearsalOptions, load_script, rehearse
     from domepilot.console.show import load_show, preflight
     from domepilot.devices.registry import check_url
@@ -59,8 +67,9 @@ def run(args: argparse.Namespace) -> int:
         raise ConsoleError(f"--fps must be 1 to 120, got {args.fps}")
     if args.exit_after_s is not None and not args.exit_after_s > 0:
         raise ConsoleError(f"--exit-after-s must be positive, got {args.exit_after_s}")
-    for name, value in (("--screenshot", args.screenshot), ("--status", args.status),
-                        ("--events", args.events)):
+    screenshot, captures = _screenshots(args.screenshot)
+    for name, value in (*(("--screenshot", str(p)) for p in [screenshot, *captures.values()] if p),
+                        ("--status", args.status), ("--events", args.events)):
         if value is not None and not Path(value).resolve().parent.is_dir():
             raise ConsoleError(f"{name} {value}: the folder {Path(value).resolve().parent} does not exist")
         if value is not None and Path(value).is_dir():
@@ -74,12 +83,35 @@ def run(args: argparse.Namespace) -> int:
     profile = load_profile_option(args.profile, show.profile)
     scene = Scene.default(at=show.time)
     plans = preflight(show, scene, profile)  # a broken show exits 2 before the window opens
+    if not display_available():
+        raise ConsoleError("rehearse needs a desktop session ($DISPLAY and $WAYLAND_DISPLAY are not "
+                           "set), or a virtual one: xvfb-run domepilot rehearse ...")
     view = args.view or ("dome" if profile.projection == "fisheye" else "monitor")
     options = RehearsalOptions(
         view=view, size_px=args.size or (512 if view == "dome" else 640), speed=float(args.speed),
         cue=args.cue, fps=float(args.fps or min(float(profile.fps), 30.0)),
         controllers=list(args.controller), script=script,
-        screenshot=Path(args.screenshot) if args.screenshot else None,
+        screenshot=screenshot, captures=captures, fast=args.fast, vsync=not args.no_vsync,
         exit_after_s=args.exit_after_s, status_path=Path(args.status) if args.status else None,
         events_path=Path(args.events) if args.events else None)
     return rehearse(show, scene, profile, options, plans=plans)
+
+
+def _screenshots(texts: list[str]) -> tuple[Path | None, dict[int, Path]]:
+    """``--screenshot FILE`` (at the end, at most one) and ``--screenshot N:FILE`` (after frame N)."""
+    from domepilot.console.errors import ConsoleError
+
+    end: Path | None = None
+    at: dict[int, Path] = {}
+    for text in texts:
+        index, sep, path = text.partition(":")
+        if sep and index.isdigit():
+            if not path:
+                raise ConsoleError(f"--screenshot {text}: expected N:FILE (frame number, PNG file)")
+            at[int(index)] = Path(path)
+        elif end is not None:
+            raise ConsoleError(f"--screenshot {text}: one end-of-rehearsal screenshot at most "
+                               f"(also {end}); give N:FILE for a frame")
+        else:
+            end = Path(text)
+    return end, at

@@ -10,6 +10,7 @@ view.close()
 ``render_text``). See docs/shows.md ("The operator's view").
 """
 
+from domepilot.console.operator.escape import EscapeGuard
 from domepilot.console.operator.panel import plain_line, render_panel, render_text
 from domepilot.console.operator.snapshot import (
     ControllerLine,
@@ -22,6 +23,6 @@ from domepilot.console.operator.snapshot import (
 )
 from domepilot.console.operator.view import OperatorView, keys_legend, start_operator_view
 
-__all__ = ["OperatorState", "OperatorSnapshot", "CueLine", "ControllerLine", "OutputLine", "FrameMeter",
+__all__ = ["EscapeGuard", "OperatorState", "OperatorSnapshot", "CueLine", "ControllerLine", "OutputLine", "FrameMeter",
            "OperatorView", "start_operator_view", "keys_legend", "comfort_warnings", "render_panel",
            "render_text", "plain_line"]

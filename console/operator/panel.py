@@ -50,7 +50,8 @@ def plain_line(snap: OperatorSnapshot) -> str:
         f"; standby {snap.next_name!r}" + (f" {seconds(snap.next_flight_s)} flight"
                                            if snap.next_flight_s is not None else ""))
     ctl = "; ".join(f"{c.url} {c.status}" for c in snap.controllers)
-    return f"{head}{nxt}; {output_text(snap)}; controllers: {ctl or 'none'}"
+    prompt = f"; {snap.prompt}" if snap.prompt else ""
+    return f"{head}{prompt}{nxt}; {output_text(snap)}; controllers: {ctl or 'none'}"
 
 
 def render_panel(snap: OperatorSnapshot) -> Any:
@@ -96,7 +97,10 @@ def render_panel(snap: OperatorSnapshot) -> Any:
     out = Text.assemble(("output: ", "dim"), output_text(snap),
                         ("  (virtual clock)" if snap.clock == "virtual" else ""),
                         style="red" if snap.output.late or snap.output.dropped else "")
-    parts: list[Any] = [header, nxt, Text(""), cues, Text(""), ctl, out]
+    parts: list[Any] = [header]
+    if snap.prompt:
+        parts.append(Text(f"  {snap.prompt}", style="bold black on yellow"))
+    parts.extend([nxt, Text(""), cues, Text(""), ctl, out])
     if snap.warnings:
         shown = snap.warnings[:MAX_WARNINGS]
         more = len(snap.warnings) - len(shown)

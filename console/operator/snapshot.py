@@ -82,6 +82,7 @@ class OperatorSnapshot:
     keys: str = ""
     clock: str = "real"
     notes: tuple[str, ...] = field(default_factory=tuple)
+    prompt: str | None = None       # the armed Esc: "press Esc again within 2 s to stop"
 
 
 def stop_text(stop: Any) -> str:
@@ -131,8 +132,10 @@ class OperatorState:
                  plans: Sequence[Any] | None = None, fps: float = 30.0,
                  clock: Callable[[], float] = time.monotonic, keys: str = "",
                  virtual: bool = False, meter: FrameMeter | None = None,
-                 status: Callable[[], Sequence[dict[str, Any]]] | None = None) -> None:
+                 status: Callable[[], Sequence[dict[str, Any]]] | None = None,
+                 guard: Any = None) -> None:
         self.show = show
+        self.guard = guard                # console.operator.escape.EscapeGuard, for its prompt
         self.runner = runner
         self.clock = clock
         self.fps = float(fps)
@@ -167,6 +170,11 @@ class OperatorState:
                 if event != "command":
                     what += f", {event}"
                 self._controllers[source].update(last_input=what, last_input_at=t)
+        elif event == "confirm":
+            source = str(record.get("source", ""))
+            if source in self._controllers:
+                self._controllers[source].update(last_input=f"STOP ({record.get('input', '?')}), "
+                                                            "press again to confirm", last_input_at=t)
         elif event == "unmapped":
             source = str(record.get("source", ""))
             if source in self._controllers:
@@ -225,7 +233,7 @@ class OperatorState:
             next_flight_s=None if standby is None else self._planned_s(standby),
             cues=lines, controllers=self._controller_lines(now), warnings=self.warnings,
             output=self._output_line(), keys=self.keys, clock="virtual" if self.virtual else "real",
-            notes=tuple(self._notes))
+            notes=tuple(self._notes), prompt=None if self.guard is None else self.guard.prompt)
 
     def _planned_s(self, index: int) -> float | None:
         if index < len(self.plans):

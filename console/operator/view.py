@@ -135,13 +135,17 @@ def _is_terminal(stream: Any) -> bool:
 
 def keys_legend(controllers: Sequence[Any]) -> str:
     """``Space GO, P PAUSE-TOGGLE, ...`` from the mapping of a ``keyboard://`` controller (the
-    keys that really work in this terminal), or ``""`` without one."""
+    keys that really work in this terminal), or ``""`` without one. A STOP key that needs a
+    second press (Esc, console.operator.escape) is shown as ``Escape (twice)``."""
+    from domepilot.console.operator.escape import GUARDED_INPUTS
+
     for c in controllers:
         if getattr(c, "url", "").startswith("keyboard://"):
             by_command: dict[str, list[str]] = {}
             for name, kind in c.mapping.inputs.items():
                 if name.startswith("key:"):
-                    by_command.setdefault(kind.value.upper(), []).append(name[4:].capitalize())
+                    twice = " (twice)" if name in GUARDED_INPUTS and kind.value == "stop" else ""
+                    by_command.setdefault(kind.value.upper(), []).append(name[4:].capitalize() + twice)
             return ", ".join(f"{'/'.join(keys)} {command}" for command, keys in by_command.items())
     return ""
 
@@ -149,14 +153,15 @@ def keys_legend(controllers: Sequence[Any]) -> str:
 def start_operator_view(show: Any, runner: Any, stream: Any, events: Any, *, plans: Sequence[Any],
                         profile: Any, fps: float, virtual: bool = False,
                         say: Callable[[str], None] | None = None, live: bool | None = None,
-                        output: Any = None) -> OperatorView:
+                        output: Any = None, guard: Any = None) -> OperatorView:
     """The operator's view of a ``play`` run, started: subscribed to ``events``, the controllers
     of the command ``stream`` listed, the preflight's comfort warnings worked out in a
-    background thread (they appear when ready). ``output``: where the panel goes (stderr)."""
+    background thread (they appear when ready). ``output``: where the panel goes (stderr);
+    ``guard``: the run's EscapeGuard (its prompt is shown after a first Esc)."""
     controllers = stream.controllers
     state = OperatorState(show, runner, [c.url for c in controllers], plans=plans, fps=fps,
                           clock=runner.clock, keys=keys_legend(controllers), virtual=virtual,
-                          status=getattr(stream, "status", None))
+                          status=getattr(stream, "status", None), guard=guard)
     events.subscribe(state.on_event)
 
     def warnings() -> None:

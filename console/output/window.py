@@ -186,7 +186,7 @@ class LiveWindow:
                 screen.use()
                 screen.clear(0.0, 0.0, 0.0, 1.0)
                 if fbo is not None:
-                    x, y, w, h = fit_rect(image_px, self.size_px)
+                    x, y, w, h = self.picture_rect(image_px)
                     iw, ih = image_px
                     self._bind(_GL_READ_FRAMEBUFFER, fbo.glo)
                     self._bind(_GL_DRAW_FRAMEBUFFER, 0)
@@ -194,6 +194,7 @@ class LiveWindow:
                     self._blit(0, 0, iw, ih, x, y + h, x + w, y, _GL_COLOR_BUFFER_BIT,
                                _GL_NEAREST if (w, h) == (iw, ih) else _GL_LINEAR)
                     self._bind(_GL_READ_FRAMEBUFFER, 0)
+                self.draw_overlay()
                 error = self.ctx.error
                 if error != "GL_NO_ERROR":
                     raise WindowLost(f"{self.spec.label}: OpenGL error {error} (context lost?)")
@@ -202,6 +203,15 @@ class LiveWindow:
             raise
         except Exception as exc:  # noqa: BLE001 - pygame.error: the display went away
             raise WindowLost(f"{self.spec.label}: {exc}") from None
+
+    def picture_rect(self, image_px: tuple[int, int]) -> tuple[int, int, int, int]:
+        """Where the picture goes (x, y from the window's bottom left, w, h; px): centred,
+        :func:`fit_rect`. A front end with its own layout (rehearse) places it elsewhere."""
+        return fit_rect(image_px, self.size_px)
+
+    def draw_overlay(self) -> None:
+        """Drawn over the window after the picture, before the swap, in the window's context
+        (rehearse's status panel); nothing here."""
 
     def poll(self) -> list[str]:
         """Handle the window's events; raise WindowLost when it was closed. Returns key names

@@ -3,11 +3,13 @@
     from domepilot.console.rehearse import RehearsalOptions, rehearse
     rehearse(show, scene, profile, RehearsalOptions(view="dome", size_px=512))
 
-The window shows the renderer's own frames (engine.render) as a monitor view or as the dome
-fisheye, with a status panel. Keys are mapped to the devices package's show commands
-(:mod:`console.rehearse.keys`) and pressed on a ``virtual://rehearse`` box that joins any real
-controllers in one :class:`devices.CommandStream`, so debounce and GO lockout apply once.
-pygame is imported only when the window opens (:mod:`console.rehearse.window`).
+The window is the output layer's live window (console.output, the GL path of ``play --output
+window:WxH``) showing the renderer's frames as a monitor view or as the dome fisheye, with the
+status panel drawn beside them (:mod:`console.rehearse.window`). Keys are mapped to the devices
+package's show commands (:mod:`console.rehearse.keys`) and pressed on a ``virtual://rehearse``
+box that joins any real controllers in one :class:`devices.CommandStream`, so debounce and GO
+lockout apply once; Esc stops on its second press within 2 s. pygame is imported only when the
+window opens.
 """
 
 from domepilot.console.rehearse.app import Rehearsal, RehearsalOptions, rehearse

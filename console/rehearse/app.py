@@ -1,7 +1,10 @@
-"""The rehearsal loop: window inputs and controllers -> runner -> renderer -> window.
+"""The rehearsal loop: window inputs and controllers -> runner -> output layer (its window).
 
 The structure is ``domepilot play``'s real-time loop, with a window for output and input: one
-frame per ``1/fps`` s of real time; the runner runs on a :class:`ShowClock` (1x, 2x, 4x).
+frame per ``1/fps`` s of real time (or of a virtual clock, ``fast``); the runner runs on a
+:class:`ShowClock` (1x, 2x, 4x). The picture goes through console.output's OutputLayer into a
+:class:`RehearsalWindow`, the live window with the status panel beside the picture. Esc (STOP)
+passes a :class:`console.operator.escape.EscapeGuard`: it stops on the second press within 2 s.
 Every key that means a show command is pressed on the ``virtual://rehearse`` box, which sits in
 the same :class:`devices.CommandStream` as the ``--controller`` boxes: debounce and GO lockout
 apply once, to every source. Commands reach the runner stamped with the show clock.
@@ -17,6 +20,7 @@ from pathlib import Path
 from typing import Any
 
 from domepilot.console.errors import ConsoleError
+from domepilot.console.output.layer import frame_view
 from domepilot.console.playback import FramePacer, LampState
 from domepilot.console.rehearse.clock import ShowClock
 from domepilot.console.rehearse.jump import jump_to_cue
@@ -28,9 +32,11 @@ from domepilot.console.rehearse.keys import (
     rehearsal_mapping,
 )
 from domepilot.console.rehearse.navigate import dolly_pose, orbit_pose
-from domepilot.console.rehearse.panel import panel_lines
+from domepilot.console.rehearse.panel import PanelLine, panel_lines
 from domepilot.console.rehearse.script import ScriptStep
 from domepilot.console.rehearse.status import RehearsalStatus
+from domepilot.console.rehearse.window import RehearsalWindow, rehearsal_layout, rehearsal_spec
+from domepilot.console.runner.clock import VirtualClock
 from domepilot.console.runner.events import write_notice
 from domepilot.devices.commands import CommandKind
 
@@ -42,7 +48,13 @@ STATUS_EVERY_S = 0.2
 
 @dataclass
 class RehearsalOptions:
-    """How to rehearse. Sizes in px, times in real seconds, ``cue`` 1-based."""
+    """How to rehearse. Sizes in px, times in real seconds, ``cue`` 1-based.
+
+    ``fast``: a virtual clock that moves ``1/fps`` s (times ``speed``) per frame, as fast as the
+    machine draws (``play --fast``); script times and ``exit_after_s`` are on that clock too, so a
+    scripted run is the same frames on any machine. ``captures``: frame index -> PNG of the
+    window after that frame; ``screenshot``: PNG of the window at the end.
+    """
 
     view: str = "dome"                        # "dome" (fisheye) or "monitor" (perspective)
     size_px: int = 512                        # dome diameter, or the monitor view's width
@@ -52,22 +64,24 @@ class RehearsalOptions:
     controllers: list[str] = field(default_factory=list)
     script: list[ScriptStep] = field(default_factory=list)
     screenshot: Path | None = None
+    captures: dict[int, Path] = field(default_factory=dict)
     exit_after_s: float | None = None
     status_path: Path | None = None
     events_path: Path | None = None
+    fast: bool = False
+    vsync: bool = True
 
 
 def render_settings(profile, view: str, size_px: int):
-    """The renderer's settings for the window's view (engine.render.RenderSettings)."""
-    from domepilot.engine.render import RenderSettings
+    """The renderer's settings for the window's view (engine.render.RenderSettings): the
+    profile's own output (``output_settings``, as ``play`` and ``render`` draw it) in the view's
+    projection, ``size_px`` the dome's diameter or the monitor view's width."""
+    from domepilot.engine.render import output_settings
 
     if view == "dome":
-        fov = profile.fov_deg if profile.projection == "fisheye" else 180.0
-        return RenderSettings(projection="fisheye", size_px=size_px, fov_deg=fov,
-                              tilt_deg=float(profile.tilt_deg or 0.0))
-    fov = profile.fov_deg if profile.projection == "perspective" else MONITOR_FOV_DEG
-    return RenderSettings(projection="perspective", width_px=size_px,
-                          height_px=max(8, round(size_px * 9 / 16)), fov_deg=fov)
+        return output_settings(profile, size_px=size_px, projection="fisheye")
+    extra = {} if profile.projection == "perspective" else {"fov_deg": MONITOR_FOV_DEG}
+    return output_settings(profile, size_px=size_px, projection="perspective", **extra)
 
 
 def _say(text: str) -> None:
@@ -82,7 +96,7 @@ def _write_json_atomic(path: Path, document: dict[str, Any]) -> None:
 
 
 class Rehearsal:
-    """One rehearsal session: owns the stream, the runner, the renderer and the window."""
+    """One rehearsal session: owns the stream, the runner and the output layer (its window)."""
 
     def __init__(self, show, scene, profile, options: RehearsalOptions, plans=None) -> None:
         self.show, self.scene, self.profile, self.options = show, scene, profile, options
@@ -90,22 +104,28 @@ class Rehearsal:
         if options.cue is not None and not 1 <= options.cue <= len(show.cues):
             raise ConsoleError(f"--cue {options.cue}: the show has cues 1 to {len(show.cues)}")
         self.settings = render_settings(profile, options.view, options.size_px)
-        self.clock = ShowClock(options.speed)
+        self.view_px = tuple(self.settings.output_size)
+        _, self.view_rect, self.panel_rect = rehearsal_layout(self.view_px)
+        self.window_px = rehearsal_spec(self.view_px).window_px
+        # The real clock of the session: the monotonic clock, or a virtual one (--fast).
+        self.real = VirtualClock(time.monotonic()) if options.fast else time.monotonic
+        self.clock = ShowClock(options.speed, source=self.real)
         self.frames = 0
         self.render_s = 0.0
+        self.real_s = 0.0
         self.quit = False
         self._nav_refused = False
         self._lamps: LampState | None = None
 
     def run(self) -> int:
-        from domepilot.console.rehearse.window import RehearsalWindow
+        from domepilot.console.operator.escape import EscapeGuard
+        from domepilot.console.output import OutputLayer
         from domepilot.console.runner import EventLog, ShowRunner
         from domepilot.devices import CommandStream, open_controller
-        from domepilot.engine.render import Renderer
 
         opts = self.options
         events = EventLog(opts.events_path)
-        stream = renderer = window = None
+        stream = layer = None
         self.runner = None
         try:
             box = open_controller(BOX_URL, rehearsal_mapping())
@@ -114,6 +134,9 @@ class Rehearsal:
                 stream.add(url)
             stream.set_cue_names([cue.name for cue in self.show.cues])  # key screens show them
             self.box, self.stream, self.events = box, stream, events
+            # Esc stops only when pressed twice within 2 s of the session's real clock (virtual
+            # with --fast, so a scripted double Esc means the same on any machine).
+            self.guard = EscapeGuard(self.real, events, stamp=self.clock)
             self._lamps = LampState(stream)
             # The stream applies the GO lockout to every press; the runner's own would also
             # refuse the GO/SKIP replay of a cue jump.
@@ -121,18 +144,27 @@ class Rehearsal:
                                      events=events, go_lockout_s=0.0, plans=self.plans,
                                      plan_ahead=True)
             self.status = RehearsalStatus(self.runner)
-            renderer = Renderer(self.settings)
-            w, h = self.settings.output_size
-            window = RehearsalWindow((w, h), f"domepilot rehearse: {self.show.title}")
-            self.window = window
+            view_px = self.view_px
+
+            def window_factory(spec, *, title: str, vsync: bool) -> RehearsalWindow:
+                return RehearsalWindow(spec, view_px, title=title, vsync=vsync)
+
+            # The output layer's window, the same GL path as play --output window:WxH; a lost
+            # window is reopened with backoff while the runner goes on.
+            layer = OutputLayer([rehearsal_spec(view_px)], self.settings, fps=opts.fps, events=events,
+                                clock=self.clock, title=f"domepilot rehearse: {self.show.title}",
+                                vsync=opts.vsync and not opts.fast, window_factory=window_factory)
+            self.layer = layer.open()
+            w, h = view_px
             _say(f"{self.show.title!r}: {len(self.show.cues)} cues, profile {self.profile.name}, "
-                 f"{opts.view} view {w}x{h}, time {self.clock.speed:g}x, renderer {renderer.gl_renderer}")
+                 f"{opts.view} view {w}x{h}, time {self.clock.speed:g}x"
+                 f"{' (virtual clock)' if opts.fast else ''}, renderer {layer.gl_renderer}")
             if opts.cue is not None:
                 jump_to_cue(self.runner, opts.cue - 1)
                 self.status.last_message = f"jump: cue {opts.cue} {self.show.cues[opts.cue - 1].name}"
-            self._loop(renderer, window)
+            frame = self._loop()
             if opts.screenshot is not None:
-                window.save(str(opts.screenshot))
+                self._show(frame, opts.screenshot)     # the last frame once more, saved
                 _say(f"screenshot {opts.screenshot}")
             self._write_status(final=True)
             return 0
@@ -141,31 +173,34 @@ class Rehearsal:
                 self.runner.close()
             if stream is not None:
                 stream.close()
-            if window is not None:
-                window.close()
-            if renderer is not None:
-                renderer.release()
+            if layer is not None:
+                layer.close()
             events.close()
 
     # -- the loop -------------------------------------------------------------------------------
 
-    def _loop(self, renderer, window) -> None:
-        from domepilot.engine.render import FrameView
+    @property
+    def window(self) -> RehearsalWindow | None:
+        """The rehearsal window while it is up (None while the output layer reopens it)."""
+        return self.layer.window
 
+    def _loop(self):
         opts = self.options
         dt_s = 1.0 / opts.fps
         script = list(opts.script)
-        t0 = time.monotonic()
-        pacer = FramePacer(dt_s, t0)
+        t0 = self.real()
+        pacer = None if opts.fast else FramePacer(dt_s, t0)
         next_status = t0
         self._push_lamps()
+        frame = None
         while not self.quit:
-            now = time.monotonic()
+            now = self.real()
             while script and script[0].at_s <= now - t0:
-                self._play_step(script.pop(0), window)
+                self._play_step(script.pop(0))
             drag = [0.0, 0.0]
             wheel = 0
-            for ev in window.events():
+            window = self.window
+            for ev in window.take_inputs() if window is not None else ():
                 if ev.kind == "quit":
                     self.quit = True
                 elif ev.kind == "key":
@@ -177,7 +212,7 @@ class Rehearsal:
                     wheel += ev.clicks
                 elif ev.kind == "release":
                     self._nav_refused = False
-            for command in self.stream.poll():
+            for command in self.guard.filter(self.stream.poll()):
                 # Re-stamped on the show clock: at 2x or 4x the runner lives in show time.
                 self.runner.command(command.kind, source=command.source, input_name=command.input)
             for notice in self.stream.notices():
@@ -187,26 +222,57 @@ class Rehearsal:
             frame = self.runner.tick()
             self.status.update(frame)
             self._push_lamps()
-            t_render = time.monotonic()
-            image = renderer.render(FrameView.from_scene(self.scene, frame.pose, frame.t_tdb_s,
-                                                         fade=frame.fade))
-            self.render_s += time.monotonic() - t_render
-            window.draw(image, panel_lines(self.status.snapshot(), speed=self.clock.speed,
-                                           view=opts.view, view_px=self.settings.output_size))
+            self._show(frame, opts.captures.pop(self.frames, None))
             self.frames += 1
-            self.real_s = time.monotonic() - t0
-            if time.monotonic() >= next_status:
+            self.real_s = self.real() - t0
+            if self.real() >= next_status:
                 self._write_status()
-                next_status = time.monotonic() + STATUS_EVERY_S
-            if opts.exit_after_s is not None and self.real_s >= opts.exit_after_s:
-                return
-            pacer.wait()
+                next_status = self.real() + STATUS_EVERY_S
+            if opts.exit_after_s is not None and self.real_s >= opts.exit_after_s - 1e-9:
+                return frame
+            if pacer is not None:
+                pacer.wait()
+            else:
+                self.real.advance(dt_s)
+        return frame
 
-    def _play_step(self, step: ScriptStep, window) -> None:
-        if step.key is not None:
-            window.post_key(step.key, step.shift)
-        elif step.command is not None:
+    def _show(self, frame, capture: Path | None = None) -> None:
+        """Draw ``frame`` with the panel and swap; ``capture``: save the window's frame (PNG)."""
+        layer = self.layer
+        window = self.window
+        if window is not None:
+            window.set_panel(self.panel())
+            if capture is not None:
+                window.capture_next(capture)
+        t_render = time.monotonic()
+        layer.draw(self.frames, frame_view(self.scene, frame))
+        layer.present()
+        self.render_s += time.monotonic() - t_render
+        if capture is not None:
+            self.events.write("output", self.clock(), output="screenshot",
+                              status="saved" if window is not None and window is self.window else "skipped",
+                              frame=self.frames, t_frame_s=None if frame is None else frame.t_mono_s,
+                              path=str(capture))
+
+    def panel(self) -> list[PanelLine]:
+        """The status panel's lines now (with the Esc prompt while a first Esc waits)."""
+        return panel_lines(self.status.snapshot(), speed=self.clock.speed, view=self.options.view,
+                           view_px=self.view_px, prompt=self.guard.prompt)
+
+    def _play_step(self, step: ScriptStep) -> None:
+        window = self.window
+        if step.command is not None:
             self.box.press(step.command)
+        elif window is None:
+            # The window is being reopened: the step is applied as the window would have.
+            if step.key is not None:
+                self._key(step.key, step.shift)
+            elif step.drag_px is not None:
+                self._navigate(list(step.drag_px), 0)
+            elif step.wheel is not None:
+                self._navigate([0.0, 0.0], step.wheel)
+        elif step.key is not None:
+            window.post_key(step.key, step.shift)
         elif step.drag_px is not None:
             window.post_drag(*step.drag_px)
         elif step.wheel is not None:
@@ -271,10 +337,13 @@ class Rehearsal:
         path = self.options.status_path
         if path is None:
             return
-        real_s = getattr(self, "real_s", 0.0)
+        real_s = self.real_s
+        window = self.window
         doc = {**self.status.snapshot(), "speed": self.clock.speed, "view": self.options.view,
-               "window_size_px": list(self.window.size_px), "view_rect_px": list(self.window.view_rect),
-               "panel_rect_px": list(self.window.panel_rect), "frames": self.frames,
+               "window_size_px": list(window.size_px if window is not None else self.window_px),
+               "view_rect_px": list(self.view_rect), "panel_rect_px": list(self.panel_rect),
+               "window_up": window is not None, "esc_armed": self.guard.armed,
+               "gl_renderer": self.layer.gl_renderer, "frames": self.frames,
                "t_real_s": real_s, "fps": self.frames / real_s if real_s > 0 else None,
                "render_ms": 1e3 * self.render_s / self.frames if self.frames else None,
                "final": final}

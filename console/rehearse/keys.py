@@ -76,7 +76,7 @@ def rehearsal_mapping() -> Mapping:
     return Mapping.from_dict(
         {"name": "Rehearsal keyboard",
          "description": "Space/PageDown = GO, P = pause toggle, S = skip, B = blackout, "
-                        "Backspace/PageUp = back, Esc = stop",
+                        "Backspace/PageUp = back, Esc = stop (twice within 2 s)",
          "inputs": {f"key:{k}": v.value for k, v in KEY_COMMANDS.items()}},
         "domepilot.console.rehearse.keys")
 
@@ -108,6 +108,6 @@ def interpret_key(name: str, *, shift: bool = False) -> CommandKind | RehearsalK
 def key_help() -> list[str]:
     """Short lines describing the keys, for the status panel."""
     return ["Space/PgDn GO   P pause   S skip   B blackout",
-            "Bksp/PgUp back   Esc stop   C continue",
+            "Bksp/PgUp back   Esc Esc stop   C continue",
             "1-9 cue   R again   Shift+1/2/4 speed   Q quit",
             "drag: orbit (hold)   wheel: distance"]

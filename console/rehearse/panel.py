@@ -13,7 +13,7 @@ from domepilot.console.rehearse.keys import key_help
 
 @dataclass(frozen=True)
 class PanelLine:
-    """One line of the panel; ``role``: title, text, label, state, ok, over, dim, gap."""
+    """One line of the panel; ``role``: title, text, label, state, ok, over, warn, dim, gap."""
 
     text: str
     role: str = "text"
@@ -39,8 +39,10 @@ def _figure(x: float) -> str:
     return "0" if abs(x) < 1e-6 else f"{x:.3g}"
 
 
-def panel_lines(snap: dict[str, Any], *, speed: float, view: str, view_px: tuple[int, int]) -> list[PanelLine]:
-    """The panel for one frame: show and profile, state, cues, time left, target, comfort."""
+def panel_lines(snap: dict[str, Any], *, speed: float, view: str, view_px: tuple[int, int],
+                prompt: str | None = None) -> list[PanelLine]:
+    """The panel for one frame: show and profile, state, cues, time left, target, comfort.
+    ``prompt``: a warning under the state (the armed Esc: "press Esc again within 2 s to stop")."""
     out = [PanelLine("domepilot rehearse", "title"), PanelLine(snap["show"], "text"),
            PanelLine(f"profile {snap['profile']}   {view} {view_px[0]}x{view_px[1]}   "
                      f"time {speed:g}x", "dim"), PanelLine("", "gap")]
@@ -48,6 +50,8 @@ def panel_lines(snap: dict[str, Any], *, speed: float, view: str, view_px: tuple
     if snap["state"] == "blackout":
         state += f" (over {snap['state_beneath']})"
     out.append(PanelLine(state, "state"))
+    if prompt:
+        out.append(PanelLine(prompt, "warn"))
     cur, stb = snap["current_cue"], snap["standby_cue"]
     out.append(PanelLine("current", "label", f"{cur['number']} {cur['name']}" if cur else "-"))
     out.append(PanelLine("standby", "label", f"{stb['number']} {stb['name']}" if stb else "- (end of show)"))

@@ -1,18 +1,27 @@
-"""The rehearsal window (pygame, SDL2): the rendered view on the left, the status panel right.
+"""The rehearsal window: the output layer's live window (console.output.window.LiveWindow) with
+the picture on the left and the status panel drawn beside it, in the same OpenGL context.
 
-pygame is imported here only, when the window opens. The view is the renderer's image (an
-``(H, W, 3)`` uint8 array, row 0 at the top) copied into the window unchanged.
+The picture is the renderer's framebuffer blitted on the GPU exactly as ``play --output
+window:WxH`` shows it (pixel for pixel, no read-back); the panel is text drawn by pygame's font
+module into a texture that is blitted to the right of the picture before the swap. The window
+also turns the keyboard and mouse into :class:`WindowEvent` items for the rehearsal loop (Shift,
+drags and the wheel, which the plain live window does not report). pygame is imported when the
+window opens (by LiveWindow).
 """
 
 from __future__ import annotations
 
-import os
+import ctypes
 from collections.abc import Sequence
 from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
 
 import numpy as np
 
 from domepilot.console.errors import ConsoleError
+from domepilot.console.output.spec import OutputSpec
+from domepilot.console.output.window import LiveWindow, WindowLost
 from domepilot.console.rehearse.panel import PanelLine
 
 PANEL_WIDTH_PX = 400
@@ -24,8 +33,16 @@ _COLOURS = {"title": (235, 238, 245), "text": (215, 220, 230), "label": (200, 20
             "gap": (0, 0, 0)}
 _STATE_COLOURS = {"STANDBY": (120, 190, 255), "FLYING": (140, 230, 140), "PAUSED": (255, 210, 90),
                   "HOLDING": (190, 160, 255), "BLACKOUT": (160, 160, 160), "FINISHED": (220, 220, 220)}
+#: The colour of a warning line (the armed Esc guard).
+WARN_RGB = (255, 170, 60)
 # devices key names whose pygame spelling differs (for scripted presses).
 _PYGAME_SPELLING = {"pagedown": "page down", "pageup": "page up", "enter": "return", "period": "."}
+_GL_READ_FRAMEBUFFER = 0x8CA8
+_GL_DRAW_FRAMEBUFFER = 0x8CA9
+_GL_COLOR_BUFFER_BIT = 0x4000
+_GL_NEAREST = 0x2600
+_GL_RGBA = 0x1908
+_GL_UNSIGNED_BYTE = 0x1401
 
 
 @dataclass(frozen=True)
@@ -41,54 +58,76 @@ class WindowEvent:
     clicks: int = 0
 
 
-class RehearsalWindow:
-    """A window of the view (``view_px`` = width, height) plus the status panel."""
+def rehearsal_layout(view_px: tuple[int, int]) -> tuple[tuple[int, int], tuple[int, int, int, int],
+                                                         tuple[int, int, int, int]]:
+    """Window size, picture rectangle and panel rectangle (x, y from the top left, w, h; px)
+    for a picture of ``view_px`` (w, h)."""
+    w, h = int(view_px[0]), int(view_px[1])
+    size = (w + PANEL_WIDTH_PX, max(h, MIN_HEIGHT_PX))
+    return size, (0, (size[1] - h) // 2, w, h), (w, 0, PANEL_WIDTH_PX, size[1])
 
-    def __init__(self, view_px: tuple[int, int], title: str) -> None:
-        os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")
-        # The window's framebuffer in software: an accelerated SDL framebuffer draws through
-        # SDL's own GL context, which the renderer's context (made current for every frame)
-        # displaces, and the window then stays black.
-        os.environ.setdefault("SDL_FRAMEBUFFER_ACCELERATION", "0")
-        os.environ.setdefault("SDL_AUDIODRIVER", "dummy")   # no sound; keeps ALSA quiet
-        try:
-            import pygame
-        except ImportError as exc:
-            raise ConsoleError("rehearse needs pygame: pip install 'domepilot[rehearse]'") from exc
-        self.pg = pygame
+
+def rehearsal_spec(view_px: tuple[int, int]) -> OutputSpec:
+    """The desktop-window output (``window:WxH``) that holds the picture and the panel."""
+    (w, h), _, _ = rehearsal_layout(view_px)
+    return OutputSpec("window", f"window:{w}x{h}", window_px=(w, h))
+
+
+class RehearsalWindow(LiveWindow):
+    """A LiveWindow of :func:`rehearsal_spec` that places the picture at ``view_rect`` and draws
+    the panel (:meth:`set_panel`) at ``panel_rect``. Made by the output layer (its
+    ``window_factory``), so a lost window is reopened like any live output."""
+
+    def __init__(self, spec: OutputSpec, view_px: tuple[int, int], title: str = "domepilot",
+                 vsync: bool = True) -> None:
+        super().__init__(spec, title=title, vsync=vsync)
         self.view_px = (int(view_px[0]), int(view_px[1]))
-        self.size_px = (self.view_px[0] + PANEL_WIDTH_PX, max(self.view_px[1], MIN_HEIGHT_PX))
-        try:
-            pygame.display.init()
-            pygame.font.init()
-            self.screen = pygame.display.set_mode(self.size_px)
-        except pygame.error as exc:
-            pygame.display.quit()
-            display = os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY") or "none"
-            raise ConsoleError(f"cannot open the rehearsal window ({exc}; display {display}): "
-                               "rehearse needs a desktop session, or a virtual one "
-                               "(xvfb-run domepilot rehearse ...)") from None
-        pygame.display.set_caption(title)
-        self.view_rect = (0, (self.size_px[1] - self.view_px[1]) // 2, *self.view_px)
-        self.panel_rect = (self.view_px[0], 0, PANEL_WIDTH_PX, self.size_px[1])
-        self._fonts = {"title": pygame.font.Font(None, 30), "state": pygame.font.Font(None, 34),
-                       "text": pygame.font.Font(None, 22), "small": pygame.font.Font(None, 20)}
+        _, self.view_rect, self.panel_rect = rehearsal_layout(self.view_px)
+        self.inputs: list[WindowEvent] = []
+        self._lines: tuple[PanelLine, ...] | None = None
+        self._panel_texture: Any = None
+        self._panel_fbo: Any = None
+        self._fonts: dict[str, Any] = {}
         self._dragging = False
-        self._closed = False
+        self._capture: Path | None = None
+
+    def open(self) -> Any:
+        ctx = super().open()
+        try:
+            self.pg.font.init()
+            font = self.pg.font.Font
+            self._fonts = {"title": font(None, 30), "state": font(None, 34), "text": font(None, 22),
+                           "small": font(None, 20)}
+            with ctx:
+                _, _, pw, ph = self.panel_rect
+                self._panel_texture = ctx.texture((pw, ph), 3, alignment=1)
+                self._panel_fbo = ctx.framebuffer(color_attachments=[self._panel_texture])
+        except Exception as exc:  # noqa: BLE001 - no fonts or no texture: no rehearsal window
+            self.close()
+            raise WindowLost(f"{self.spec.label}: cannot set up the status panel ({exc})") from None
+        if self._lines is not None:
+            lines, self._lines = self._lines, None
+            self.set_panel(lines)          # a reopened window shows the panel at once
+        return ctx
 
     # -- drawing --------------------------------------------------------------------------------
 
-    def draw(self, image: np.ndarray, lines: Sequence[PanelLine]) -> None:
-        """Show ``image`` (the rendered frame) and the panel, then flip."""
+    def picture_rect(self, image_px: tuple[int, int]) -> tuple[int, int, int, int]:
+        x, y, w, h = self.view_rect
+        return x, self.size_px[1] - y - h, w, h          # GL: y from the bottom
+
+    def set_panel(self, lines: Sequence[PanelLine]) -> None:
+        """The panel's lines from now on (drawn into its texture only when they change)."""
+        lines = tuple(lines)
+        if lines == self._lines or self._panel_texture is None:
+            self._lines = lines
+            return
+        self._lines = lines
         pg = self.pg
-        h, w = image.shape[:2]
-        if (w, h) != self.view_px:
-            raise ConsoleError(f"rendered frame is {w}x{h}, the window's view is "
-                               f"{self.view_px[0]}x{self.view_px[1]}")
-        self.screen.fill(BACKGROUND)
-        surface = pg.image.frombuffer(np.ascontiguousarray(image), (w, h), "RGB")
-        self.screen.blit(surface, self.view_rect[:2])
-        x, y = self.panel_rect[0] + 16, 14
+        _, _, pw, ph = self.panel_rect
+        surface = pg.Surface((pw, ph))
+        surface.fill(BACKGROUND)
+        x, y = 16, 14
         for line in lines:
             if line.role == "gap":
                 y += 8
@@ -96,32 +135,71 @@ class RehearsalWindow:
             font = self._fonts["title" if line.role == "title" else "state" if line.role == "state"
                                else "small" if line.role == "dim" else "text"]
             colour = (_STATE_COLOURS.get(line.text.split(" ")[0], _COLOURS["text"])
-                      if line.role == "state" else _COLOURS.get(line.role, _COLOURS["text"]))
-            self.screen.blit(font.render(line.text, True, colour), (x, y))
+                      if line.role == "state" else WARN_RGB if line.role == "warn"
+                      else _COLOURS.get(line.role, _COLOURS["text"]))
+            surface.blit(font.render(line.text, True, colour), (x, y))
             if line.value:
-                self.screen.blit(font.render(line.value, True, colour), (x + VALUE_COLUMN_PX, y))
+                surface.blit(font.render(line.value, True, colour), (x + VALUE_COLUMN_PX, y))
             y += font.get_linesize() + 1
-        pg.display.flip()
+        with self.ctx:
+            self._panel_texture.write(pg.image.tobytes(surface, "RGB"))   # row 0 = top
 
-    def save(self, path: str) -> None:
-        """Write what the window shows to an image file (PNG by the name's suffix)."""
+    def draw_overlay(self) -> None:
+        """The panel, blitted beside the picture (flipped like it: texture row 0 is the top)."""
+        if self._panel_fbo is not None:
+            x, y, w, h = self.panel_rect
+            gy = self.size_px[1] - y - h
+            self._bind(_GL_READ_FRAMEBUFFER, self._panel_fbo.glo)
+            self._bind(_GL_DRAW_FRAMEBUFFER, 0)
+            self._blit(0, 0, w, h, x, gy + h, x + w, gy, _GL_COLOR_BUFFER_BIT, _GL_NEAREST)
+            self._bind(_GL_READ_FRAMEBUFFER, 0)
+        if self._capture is not None:
+            path, self._capture = self._capture, None
+            self._save_back_buffer(path)
+
+    def capture_next(self, path: Path) -> None:
+        """Save the window's next frame (picture and panel, as swapped to the screen) as PNG."""
+        self._capture = Path(path)
+
+    def _save_back_buffer(self, path: Path) -> None:
+        from PIL import Image
+
+        from domepilot.engine.render.context import gl_function
+
+        w, h = self.size_px
+        # Raw glReadPixels of the back buffer: moderngl's Framebuffer.read selects a colour
+        # attachment as the read buffer, which the default framebuffer has not (an error here).
+        read = gl_function(self.ctx, "glReadPixels", None, *([ctypes.c_int] * 4), ctypes.c_uint,
+                           ctypes.c_uint, ctypes.c_void_p)
+        rgba = np.empty((h, w, 4), np.uint8)
+        self._bind(_GL_READ_FRAMEBUFFER, 0)
+        read(0, 0, w, h, _GL_RGBA, _GL_UNSIGNED_BYTE, rgba.ctypes.data)
+        image = np.ascontiguousarray(rgba[::-1, :, :3])       # GL rows bottom-up
         try:
-            self.pg.image.save(self.screen, path)
-        except (self.pg.error, OSError) as exc:
+            Image.fromarray(image).save(path, format="PNG")
+        except OSError as exc:
             raise ConsoleError(f"--screenshot {path}: cannot write the screenshot ({exc})") from None
 
     # -- input ----------------------------------------------------------------------------------
 
-    def events(self) -> list[WindowEvent]:
-        """The window's inputs since the last call."""
+    def poll(self) -> list[str]:
+        """The window's events into :attr:`inputs`; returns the key names. Closing the window
+        is a ``quit`` input (the rehearsal ends), not a fault."""
         pg = self.pg
-        out: list[WindowEvent] = []
-        for ev in pg.event.get():
+        if pg is None or self.ctx is None:
+            raise WindowLost(f"{self.spec.label}: the window is closed")
+        keys: list[str] = []
+        try:
+            events = pg.event.get()
+        except pg.error as exc:
+            raise WindowLost(f"{self.spec.label}: {exc}") from None
+        out = self.inputs
+        for ev in events:
             if ev.type == pg.QUIT:
                 out.append(WindowEvent("quit"))
             elif ev.type == pg.KEYDOWN:
-                out.append(WindowEvent("key", name=pg.key.name(ev.key),
-                                       shift=bool(ev.mod & pg.KMOD_SHIFT)))
+                keys.append(pg.key.name(ev.key))
+                out.append(WindowEvent("key", name=keys[-1], shift=bool(ev.mod & pg.KMOD_SHIFT)))
             elif ev.type == pg.MOUSEBUTTONDOWN and ev.button == 1 and self._in_view(ev.pos):
                 self._dragging = True
             elif ev.type == pg.MOUSEBUTTONUP and ev.button == 1:
@@ -133,6 +211,11 @@ class RehearsalWindow:
             elif ev.type == pg.MOUSEWHEEL and self._in_view(pg.mouse.get_pos()):
                 # Wheel up (away from the user) moves in: fewer metres to the target.
                 out.append(WindowEvent("wheel", clicks=-int(ev.y)))
+        return keys
+
+    def take_inputs(self) -> list[WindowEvent]:
+        """The inputs gathered by :meth:`poll` since the last call."""
+        out, self.inputs = self.inputs, []
         return out
 
     def _in_view(self, pos: tuple[int, int]) -> bool:
@@ -169,7 +252,15 @@ class RehearsalWindow:
         pg.event.post(pg.event.Event(pg.MOUSEWHEEL, x=0, y=-int(clicks), flipped=False))
 
     def close(self) -> None:
-        """Close the window. Safe to call twice."""
-        if not self._closed:
-            self._closed = True
-            self.pg.display.quit()
+        """Release the panel's texture (while its context lives) and close the window."""
+        if self.ctx is not None and self._panel_fbo is not None:
+            try:
+                with self.ctx:
+                    self._panel_fbo.release()
+                    self._panel_texture.release()
+            except Exception:  # noqa: BLE001 - the context may be gone with the window
+                pass
+        self._panel_fbo = self._panel_texture = None
+        self._fonts = {}
+        super().close()
+

@@ -216,7 +216,8 @@ def test_keys_legend_from_the_keyboard_mapping():
         mapping = load_mapping("keyboard")
 
     legend = keys_legend([Keyboard()])
-    assert "Space/Pagedown/Right/Enter GO" in legend and "X STOP" in legend and "P/F5/Escape PAUSE-TOGGLE" in legend
+    assert "Space/Pagedown/Right/Enter GO" in legend and "P/F5 PAUSE-TOGGLE" in legend
+    assert "X/Escape (twice) STOP" in legend
     assert keys_legend([]) == ""
 
 

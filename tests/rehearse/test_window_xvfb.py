@@ -1,7 +1,9 @@
 """The real rehearsal window under Xvfb: a scripted run, a screenshot from the X server.
 
-The X server runs with a white root window, so the window's rectangle is where the screen is not
-white. Skipped only when the Xvfb binary is missing (./dev setup installs the xvfb package).
+The window is the output layer's live window (OpenGL, the renderer's frames blitted on the GPU)
+with the status panel beside the picture. The X server runs with a white root window, so the
+window's rectangle is where the screen is not white. Skipped only when the Xvfb binary is
+missing (./dev setup installs the xvfb package); under CI=true that fails.
 """
 
 from __future__ import annotations
@@ -22,9 +24,10 @@ from tests.rehearse.conftest import DOME_PROFILE, REPO, THESIS_SHOW
 
 WINDOW_POS = (40, 30)
 SCREEN = (1280, 800)
-# What the panel draws the FLYING state in (console/rehearse/window.py).
+# What the panel draws the FLYING state and the armed Esc in (console/rehearse/window.py).
 FLYING_RGB = (140, 230, 140)
 PAUSED_RGB = (255, 210, 90)
+WARN_RGB = (255, 170, 60)
 
 
 @pytest.fixture(scope="module")
@@ -55,6 +58,10 @@ def _grab(display: str) -> np.ndarray:
     from PIL import ImageGrab
 
     return np.asarray(ImageGrab.grab(xdisplay=display).convert("RGB")).astype(int)
+
+
+def _events(tmp_path: Path) -> list[dict]:
+    return [json.loads(line) for line in (tmp_path / "events.jsonl").read_text().splitlines()]
 
 
 def _start(display, tmp_path, script, *extra):
@@ -149,14 +156,15 @@ def test_dome_window_after_a_scripted_go(xdisplay, tmp_path):
     # After the scripted GO: flying the first cue, pressed as Space on the rehearsal box.
     assert status["cue_number"] == 1 and status["cue_index"] == 0 and status["cue_name"] == "Moon"
     assert status["standby_cue"]["name"] == "Jupiter" and status["next_target"] == "Moon"
-    events = [json.loads(line) for line in (tmp_path / "events.jsonl").read_text().splitlines()]
+    events = _events(tmp_path)
     go = [e for e in events if e["event"] == "command" and e["command"] == "go"]
     assert len(go) == 1 and go[0]["input"] == "key:space" and go[0]["source"] == "virtual://rehearse"
     nav = [e for e in events if e["event"] == "navigate"]
     assert len(nav) == 1 and nav[0]["source"] == "mouse" and nav[0]["state"] == "standby"
     assert events.index(nav[0]) < events.index(go[0])
     final = json.loads(status_path.read_text())
-    assert final["final"] and final["state"] == "flying" and final["frames"] > 20
+    # Frames kept coming (how many depends on the load of the machine: llvmpipe at 512 px).
+    assert final["final"] and final["state"] == "flying" and final["frames"] > 10
     # The tool's own screenshot: the window as it was at the end.
     from PIL import Image
 
@@ -205,16 +213,90 @@ def test_number_keys_again_speed_and_stop(xdisplay, tmp_path):
     script = ('[[step]]\nat_s = 0.3\nkey = "3"\n'            # jump to Mars
               '[[step]]\nat_s = 0.8\nkey = "r"\n'            # Mars again
               '[[step]]\nat_s = 1.0\nkey = "2"\nshift = true\n'
-              '[[step]]\nat_s = 1.4\nkey = "escape"\n')      # stop: standby at cue 1
-    proc, status_path = _start(xdisplay, tmp_path, script, "--exit-after-s", "2.0")
+              '[[step]]\nat_s = 1.4\nkey = "escape"\n'       # Esc once: asks for a second
+              '[[step]]\nat_s = 1.6\nkey = "escape"\n')      # stop: standby at cue 1
+    proc, status_path = _start(xdisplay, tmp_path, script, "--fast", "--exit-after-s", "2.0")
     _finish(proc)
     final = json.loads(status_path.read_text())
     assert final["final"] and final["state"] == "standby" and final["cue_number"] == 1
-    assert final["speed"] == 2.0
-    events = [json.loads(line) for line in (tmp_path / "events.jsonl").read_text().splitlines()]
+    assert final["speed"] == 2.0 and not final["esc_armed"]
+    events = _events(tmp_path)
     flights = [(e["cue"], e["kind"]) for e in events if e["event"] == "cue"]
     # Each jump to Mars flies cues 1 and 2 (skipped) and then starts cue 3's flight.
     assert flights == [(0, "cue"), (1, "cue"), (2, "cue")] * 2
     stop = [e for e in events if e["event"] == "command" and e["command"] == "stop"]
     assert [e["input"] for e in stop] == ["jump", "jump", "key:escape"]
+    confirm = [e for e in events if e["event"] == "confirm"]
+    assert len(confirm) == 1 and confirm[0]["input"] == "key:escape"
+    assert confirm[0]["reason"] == "press Esc again within 2 s to stop"
+    # The first Esc is 0.2 s (virtual real time, 2x show time) before the stop it confirms.
+    assert stop[-1]["t_mono_s"] - confirm[0]["t_mono_s"] == pytest.approx(0.4, abs=0.07)
     assert any(e["event"] == "note" and e["reason"] == "rehearsal time 2x" for e in events)
+
+
+def test_a_single_esc_shows_the_prompt_and_does_not_stop(xdisplay, tmp_path):
+    shot = tmp_path / "armed.png"
+    proc, status_path = _start(xdisplay, tmp_path, '[[step]]\nat_s = 0.0\nkey = "space"\n'
+                               '[[step]]\nat_s = 0.5\nkey = "escape"\n', "--fast", "--size", "256",
+                               "--screenshot", f"30:{shot}", "--exit-after-s", "3.0")
+    _finish(proc)
+    events = _events(tmp_path)
+    assert not [e for e in events if e["event"] == "command" and e["command"] == "stop"]
+    assert len([e for e in events if e["event"] == "confirm"]) == 1
+    final = json.loads(status_path.read_text())
+    assert final["state"] == "flying" and not final["esc_armed"]     # 2.5 s later: expired
+    from PIL import Image
+
+    panel = _crop_own(np.asarray(Image.open(shot).convert("RGB")).astype(int), final["panel_rect_px"])
+    assert _has_colour(panel, WARN_RGB) > 40          # the prompt, 0.5 s after the Esc
+
+
+def _crop_own(img: np.ndarray, rect) -> np.ndarray:
+    x, y, w, h = rect
+    return img[y:y + h, x:x + w]
+
+
+def test_a_frame_of_the_window_is_what_render_draws(xdisplay, tmp_path):
+    """--fast: the window's frames are show instants on the frame grid; the picture area of a
+    saved frame matches `domepilot render` of that instant (tolerance as tests/output uses)."""
+    shots = {40: tmp_path / "w40.png", 75: tmp_path / "w75.png"}
+    proc, status_path = _start(xdisplay, tmp_path, '[[step]]\nat_s = 0.0\nkey = "space"\n',
+                               "--fast", "--size", "256", "--fps", "30", "--exit-after-s", "2.7",
+                               *[a for n, p in shots.items() for a in ("--screenshot", f"{n}:{p}")])
+    _finish(proc)
+    events = _events(tmp_path)
+    go = next(e for e in events if e["event"] == "command" and e["command"] == "go")
+    saved = {e["frame"]: e for e in events if e["event"] == "output" and e.get("output") == "screenshot"}
+    assert sorted(saved) == sorted(shots) and all(e["status"] == "saved" for e in saved.values())
+    # The render frame of each saved instant. Frame k of render is k/30 s of flight after its
+    # GO; the rehearsal's GO is taken between two frames and the runner's first step of the
+    # flight covers the time since its last frame (ShowRunner.tick steps by the time between
+    # ticks), so the flight counts from the frame before the GO's: one frame more.
+    instants = {n: round((saved[n]["t_frame_s"] - go["t_mono_s"]) * 30) + 1 for n in shots}
+    for n in shots:
+        assert abs((saved[n]["t_frame_s"] - go["t_mono_s"]) * 30 + 1 - instants[n]) < 1e-3
+    first, last = min(instants.values()), max(instants.values()) + 3
+    out = tmp_path / "render"
+    done = subprocess.run([sys.executable, "-m", "domepilot", "render", str(THESIS_SHOW), "--profile",
+                           DOME_PROFILE, "--size", "256", "--fps", "30", "--out", str(out),
+                           "--frames", f"{first}:{last}", "--no-progress"],
+                          cwd=REPO, capture_output=True, text=True, timeout=240)
+    assert done.returncode == 0, done.stderr
+    from PIL import Image
+
+    status = json.loads(status_path.read_text())
+    for n, path in shots.items():
+        window = np.asarray(Image.open(path).convert("RGB")).astype(int)
+        assert window.shape[:2] == (status["window_size_px"][1], status["window_size_px"][0])
+        picture = _crop_own(window, status["view_rect_px"])
+        k = instants[n]
+        reference = np.asarray(Image.open(out / f"frame_{k:06d}.png").convert("RGB")).astype(int)
+        same = np.abs(picture - reference)
+        assert same.mean() < 0.05 and np.percentile(same, 99.9) <= 2, (n, k, same.mean())
+        # ... and it is that instant, not a neighbour: two frames on differ clearly.
+        later = np.asarray(Image.open(out / f"frame_{k + 2:06d}.png").convert("RGB")).astype(int)
+        assert np.abs(picture - later).mean() > 5 * max(same.mean(), 0.01), n
+        assert picture.mean() > 1.0
+        # Around the picture (the 256 px view in a 512 px high window): black, nothing stale.
+        x, y, w, h = status["view_rect_px"]
+        assert window[:y, :w].max() == 0 and window[y + h:, :w].max() == 0
