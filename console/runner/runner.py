@@ -535,10 +535,11 @@ class ShowRunner:
         """A one-waypoint cue whose target is ``pose``, held relative to node ``anchor``."""
         from domepilot.console.show.model import Cue, StopSpec, Waypoint
         from domepilot.engine.navstate import NavigationState
+        from domepilot.engine.path.spec import Instruction
 
         state = NavigationState.from_pose(pose, self.scene, anchor, "Root", t_tdb_s)
-        return Cue(0, "back", (Waypoint({"TargetType": "NavigationState",
-                                         "NavigationState": state.to_dict()}),), StopSpec())
+        return Cue(0, "back", (Waypoint(Instruction(0, "back", "NavigationState", navigation_state=state)),),
+                   StopSpec())
 
     def _arrive(self) -> None:
         flight, self._flight = self._flight, None

@@ -1,15 +1,19 @@
 """The show model: a title, a start, and cues like slides, each a flight and a stop.
 
-Everything is plain data parsed from a show file (see docs/shows.md); nothing in it is code.
+Everything is data parsed from a show file (see docs/shows.md); nothing in it is code. A cue's
+flight is held as the path engine's typed instructions (``engine.path.spec.Instruction``), made
+and checked once when the file is read and handed to ``create_path`` as they are.
 Units: seconds, metres; simulation time as J2000 TDB seconds.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from enum import Enum
 from pathlib import Path
 from typing import Any
+
+from domepilot.engine.path.spec import Instruction, PathSpec, Stop
 
 
 class Until(str, Enum):
@@ -37,19 +41,40 @@ class StopSpec:
 
 @dataclass(frozen=True)
 class Waypoint:
-    """One motion target: a path instruction (OpenSpace keys); ``time_s``: when a flight through
-    several waypoints in one motion passes it (s after the flight starts), None: planned."""
+    """One motion target: the path engine's typed instruction (``engine.path.spec.Instruction``,
+    checked when the show was read; ``where`` is set when a flight is put together);
+    ``time_s``: when a flight through several waypoints in one motion passes it (s after the
+    flight starts), None: planned."""
 
-    instruction: dict[str, Any]
+    instruction: Instruction
     time_s: float | None = None
 
     @property
     def target(self) -> str:
         """The node the camera ends at (anchor of a navigation state, or the target node)."""
         ins = self.instruction
-        if "NavigationState" in ins:
-            return str(ins["NavigationState"].get("Anchor") or ins["NavigationState"].get("anchor"))
-        return str(ins["Target"])
+        if ins.navigation_state is not None:
+            return str(ins.navigation_state.anchor)
+        return str(ins.target)
+
+    @property
+    def own_segment(self) -> bool:
+        """True when the waypoint gives its own duration or curve (a segment of its own)."""
+        return self.instruction.duration_s is not None or self.instruction.path_type is not None
+
+
+@dataclass(frozen=True)
+class RecordedFlight:
+    """A cue's recorded flight: the track ``file``, flown as recorded after a flight of ``curve``
+    to its first pose; ``last_only``: straight to its last pose instead (BACK)."""
+
+    file: Path
+    last_only: bool = False
+    curve: str | None = None
+
+
+#: The name a cue's path specification goes by in the engine's messages.
+SPEC_SOURCE = "spec"
 
 
 @dataclass(frozen=True)
@@ -75,30 +100,33 @@ class Cue:
     def target(self) -> str:
         return self.waypoints[-1].target
 
-    def path_spec(self, last_only: bool = False) -> dict[str, Any]:
-        """The path specification (engine.path) of this cue's flight; for a recorded flight the
-        recording's file (its waypoint names the node it ends at)."""
+    def path_spec(self, last_only: bool = False) -> PathSpec | RecordedFlight:
+        """The path specification of this cue's flight (``engine.path.PathSpec``, what
+        ``create_path`` takes, put together from the waypoints' instructions without checking
+        them again), or the recorded flight."""
         if self.recording is not None:
-            return {"Recording": str(self.recording), "LastOnly": last_only, "PathType": self.curve}
+            return RecordedFlight(self.recording, last_only, self.curve)
         wps = self.waypoints[-1:] if last_only else self.waypoints
         if self.one_motion and len(wps) > 1:
-            ins = dict(wps[-1].instruction)
-            if self.curve is not None:
-                ins["PathType"] = self.curve
-            if self.duration_s is not None:
-                ins["Duration"] = self.duration_s
-            ins["Waypoints"] = [dict(w.instruction, **({"Time": w.time_s} if w.time_s is not None else {}))
-                                for w in wps[:-1]]
-            return {"Instructions": [ins]}
+            first = f"{SPEC_SOURCE}: Instructions[0]"
+            via = tuple(replace(w.instruction, index=k, where=f"{first}.Waypoints[{k}]", duration_s=None,
+                                path_type=None, stop=Stop(), waypoints=(), time_s=w.time_s)
+                        for k, w in enumerate(wps[:-1]))
+            end = wps[-1].instruction
+            ins = replace(end, index=0, where=first,
+                          path_type=self.curve if self.curve is not None else end.path_type,
+                          duration_s=self.duration_s if self.duration_s is not None else end.duration_s,
+                          waypoints=via)
+            return PathSpec(SPEC_SOURCE, (ins,))
         instructions = []
-        for wp in wps:
-            ins = dict(wp.instruction)
-            if self.curve is not None and "PathType" not in ins:
-                ins["PathType"] = self.curve
-            instructions.append(ins)
-        if self.duration_s is not None and len(instructions) == 1 and not last_only:
-            instructions[0].setdefault("Duration", self.duration_s)
-        return {"Instructions": instructions}
+        for i, wp in enumerate(wps):
+            ins = wp.instruction
+            instructions.append(replace(ins, index=i, where=f"{SPEC_SOURCE}: Instructions[{i}]",
+                                        path_type=ins.path_type if ins.path_type is not None else self.curve))
+        if self.duration_s is not None and len(instructions) == 1 and not last_only \
+                and instructions[0].duration_s is None:
+            instructions[0] = replace(instructions[0], duration_s=self.duration_s)
+        return PathSpec(SPEC_SOURCE, tuple(instructions))
 
 
 @dataclass(frozen=True)

@@ -15,13 +15,15 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from domepilot.console.errors import ShowFileError
 from domepilot.console.show.lines import LineIndex
 from domepilot.console.show.model import Cue, Show, StopSpec, Until, Waypoint
 from domepilot.engine.errors import EngineError
 from domepilot.engine.formats.text import read_utf8
 from domepilot.engine.navstate import MAX_DISTANCE_M
-from domepilot.engine.path.spec import MAX_FLIGHT_S, MAX_STOP_S
+from domepilot.engine.path.spec import MAX_FLIGHT_S, MAX_STOP_S, Instruction
 from domepilot.limits import MAX_EASE_S, MAX_TIME_RATE, MIN_OFFSET_M, MIN_TIME_STEP_S
 from domepilot.userfile import load_toml
 from domepilot.values import is_real, is_vec3
@@ -269,7 +271,7 @@ class _Parser:
                     raise self.error("not allowed together with recording (the recording gives the whole "
                                      "flight; curve applies to the flight that joins it)", i, f"flight.{key}")
             recording, last_anchor = self.recording(flight["recording"], i)
-            waypoints: tuple[Waypoint, ...] = (Waypoint({"TargetType": "Node", "Target": last_anchor}),)
+            waypoints: tuple[Waypoint, ...] = (Waypoint(Instruction(0, "flight", "Node", last_anchor)),)
             one_motion = False
         elif "waypoints" in flight:
             for key in ("target", "navigation_state", "height_m", "position_m"):
@@ -281,7 +283,7 @@ class _Parser:
                 raise self.error("must be a non-empty list of tables (target, height_m, ...)", i,
                                  "flight.waypoints")
             waypoints = tuple(self.waypoint(w, i, f"flight.waypoints[{k}].") for k, w in enumerate(items))
-            if duration is not None and any("Duration" in w.instruction for w in waypoints):
+            if duration is not None and any(w.instruction.duration_s is not None for w in waypoints):
                 raise self.error("give the flight's duration_s or each waypoint's, not both", i,
                                  "flight.duration_s")
             one_motion = self.one_motion(waypoints, curve or self.default_curve)
@@ -323,8 +325,7 @@ class _Parser:
         waypoint asks for a segment of its own (its own duration_s or curve)."""
         from domepilot.engine.path.curves import DEFAULT_CURVE, get_curve
 
-        if len(waypoints) < 2 or any("Duration" in w.instruction or "PathType" in w.instruction
-                                     for w in waypoints):
+        if len(waypoints) < 2 or any(w.own_segment for w in waypoints):
             return False
         return bool(get_curve(curve or DEFAULT_CURVE).accepts_waypoints)
 
@@ -357,27 +358,28 @@ class _Parser:
         return tuple(out)
 
     def waypoint(self, w: dict, i: int, prefix: str) -> Waypoint:
+        """One waypoint's keys, checked, as the path engine's typed instruction (its ``where`` is
+        set when the cue's flight is put together: ``Cue.path_spec``)."""
         self.unknown(w, WAYPOINT_KEYS if prefix != "flight." else FLIGHT_KEYS, i, prefix)
-        ins: dict[str, Any] = {}
+        kw: dict[str, Any] = {}
         if "navigation_state" in w:
             for key in ("target", "height_m", "position_m"):
                 if key in w:
                     raise self.error("not allowed with navigation_state (the navigation state gives "
                                      "the whole end state)", i, f"{prefix}{key}")
-            ns = self.navigation_state(w["navigation_state"], i, f"{prefix}navigation_state")
-            ins["TargetType"] = "NavigationState"
-            ins["NavigationState"] = ns.to_dict()
+            target_type = "NavigationState"
+            kw["navigation_state"] = self.navigation_state(w["navigation_state"], i, f"{prefix}navigation_state")
         else:
             if "target" not in w:
                 raise self.error("missing: give a target node (or a navigation_state)", i, f"{prefix}target")
-            ins["TargetType"] = "Node"
-            ins["Target"] = self.text(w["target"], i, f"{prefix}target", "a node identifier")
+            target_type = "Node"
+            kw["target"] = self.text(w["target"], i, f"{prefix}target", "a node identifier")
             if "height_m" in w and "position_m" in w:
                 raise self.error("give either height_m or position_m, not both", i, f"{prefix}position_m")
             if "height_m" in w:
-                ins["Height"] = self.number(w["height_m"], i, f"{prefix}height_m",
-                                            "metres >= 0 above the target's bounding sphere", non_negative=True,
-                                            maximum=MAX_DISTANCE_M)
+                kw["height_m"] = self.number(w["height_m"], i, f"{prefix}height_m",
+                                             "metres >= 0 above the target's bounding sphere", non_negative=True,
+                                             maximum=MAX_DISTANCE_M)
             if "position_m" in w:
                 pos = w["position_m"]
                 if (not isinstance(pos, list) or not is_vec3(pos)
@@ -386,25 +388,19 @@ class _Parser:
                                      f"not all zero (at least {MIN_OFFSET_M:g} m), each at most "
                                      f"{MAX_DISTANCE_M:g} in size, got {pos!r}",
                                      i, f"{prefix}position_m")
-                ins["Position"] = [float(x) for x in pos]
+                kw["position_m"] = np.array([float(x) for x in pos], dtype=float)
         if "duration_s" in w:
-            ins["Duration"] = self.number(w["duration_s"], i, f"{prefix}duration_s",
-                                          "a positive number of seconds", positive=True,
-                                          maximum=MAX_FLIGHT_S, minimum=MIN_TIME_STEP_S)
+            kw["duration_s"] = self.number(w["duration_s"], i, f"{prefix}duration_s",
+                                           "a positive number of seconds", positive=True,
+                                           maximum=MAX_FLIGHT_S, minimum=MIN_TIME_STEP_S)
         if "curve" in w:
-            ins["PathType"] = self.curve(w["curve"], i, f"{prefix}curve")
+            kw["path_type"] = self.curve(w["curve"], i, f"{prefix}curve")
         if "use_target_up" in w:
             if not isinstance(w["use_target_up"], bool):
                 raise self.error(f"must be true or false, got {w['use_target_up']!r}", i, f"{prefix}use_target_up")
-            ins["UseTargetUpDirection"] = w["use_target_up"]
-        # The engine's own validation as a second net (same rules, OpenSpace key names).
-        from domepilot.engine.path.spec import parse_instruction
-
-        try:
-            parse_instruction(ins, 0, "flight")
-        except EngineError as exc:
-            raise self.error(str(exc), i, prefix.rstrip(".")) from None
-        return Waypoint(ins)
+            kw["use_target_up"] = w["use_target_up"]
+        # Every key is checked above with the engine's bounds; the instruction is used as it is.
+        return Waypoint(Instruction(0, prefix.rstrip("."), target_type, **kw))
 
     def stop(self, s: dict, cue: int | None, prefix: str, default: StopSpec) -> StopSpec:
         from domepilot.engine.behaviors import BEHAVIORS, BehaviorParamError, check_behavior

@@ -12,8 +12,9 @@ from typing import Any
 
 import numpy as np
 
-from domepilot.console.show.model import Cue, Show
+from domepilot.console.show.model import SPEC_SOURCE, Cue, RecordedFlight, Show
 from domepilot.engine.camera import Pose
+from domepilot.engine.path.spec import Instruction, PathSpec
 
 
 def start_pose(show: Show, scene) -> Pose:
@@ -46,6 +47,7 @@ def plan_cue(cue: Cue, scene, start: Pose, profile: Any, default_curve: str | No
     if cue.recording is not None:
         return _plan_recorded(cue, scene, start, profile, default_curve, last_only)
     spec = cue.path_spec(last_only=last_only)
+    assert isinstance(spec, PathSpec)     # a recorded flight went above
     path = create_path(spec, scene, start=start, profile=profile, curve=default_curve,
                        allow_collision=True)
     if cue.duration_s is not None and not last_only and len(path.segments) > 1:
@@ -66,8 +68,8 @@ def _plan_recorded(cue: Cue, scene, start: Pose, profile: Any, default_curve: st
     curve = cue.curve or default_curve
     if last_only:
         end = NavigationState.from_pose(last_pose(track, scene), scene, track.anchor[-1])
-        spec = {"Instructions": [{"TargetType": "NavigationState", "NavigationState": end.to_dict()}]}
-        return create_path(spec, scene, start=start, profile=profile, curve=curve)
+        back = Instruction(0, f"{SPEC_SOURCE}: Instructions[0]", "NavigationState", navigation_state=end)
+        return create_path(back, scene, start=start, profile=profile, curve=curve)
     return joined_path(track, scene, start, profile, curve)
 
 
@@ -75,14 +77,15 @@ def _plan_recorded(cue: Cue, scene, start: Pose, profile: Any, default_curve: st
 class PlannedFlight:
     """A cue's flight and what it was planned from.
 
-    ``spec`` is the cue's path specification (``Cue.path_spec(last_only)``), ``curve`` the show's
+    ``spec`` is the cue's path specification (``Cue.path_spec(last_only)``: the engine's typed
+    ``PathSpec``, compared by value, or the recorded flight), ``curve`` the show's
     default curve, ``profile`` the display profile (engine.profile.Profile), ``start`` the camera
     pose it starts from (world ICRF, m; a copy), ``t_tdb_s`` the scene time it was planned at
     (J2000 TDB s), ``path`` the engine.path.Path. The same inputs give the same path, bit for bit.
     """
 
     cue: int
-    spec: dict[str, Any] = field(repr=False)
+    spec: PathSpec | RecordedFlight = field(repr=False)
     curve: str | None
     profile: Any = field(repr=False)
     start: Pose = field(repr=False)

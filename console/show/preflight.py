@@ -59,16 +59,16 @@ def check_targets(show: Show, scene) -> None:
     for cue in show.cues:
         for k, wp in enumerate(cue.waypoints):
             ins = wp.instruction
+            ns = ins.navigation_state
             try:
-                if "Target" in ins:
-                    scene.node(ins["Target"])
+                if ns is None:
+                    scene.node(ins.target)
                 else:
-                    ns = ins["NavigationState"]
-                    for key in ("Anchor", "Aim", "ReferenceFrame"):
-                        if ns.get(key) and ns[key] != "Root":
-                            scene.node(ns[key])
+                    for name in (ns.anchor, ns.aim, ns.reference_frame):
+                        if name and name != "Root":
+                            scene.node(name)
             except NodeNotFoundError as exc:
-                key = "target" if "Target" in ins else "navigation_state"
+                key = "target" if ns is None else "navigation_state"
                 raise _error(show, cue, _waypoint_key(cue, k, key), str(exc)) from None
 
 

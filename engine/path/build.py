@@ -144,7 +144,9 @@ def _refusals(segments) -> list[str]:
 
 def create_path(spec: Any, scene, start: Any = None, profile: Any = "monitor",
                 curve: str | None = None, allow_collision: bool = False) -> Path:
-    """Build the path for ``spec`` (dict, :class:`PathSpec`, or JSON/TOML file path) in ``scene``.
+    """Build the path for ``spec`` in ``scene``: a :class:`PathSpec` or one
+    :class:`~engine.path.spec.Instruction` (typed and checked already, as a show's cues hold
+    them), or a dict or a JSON/TOML/Lua file path (checked by :func:`load_spec`).
 
     ``start``: where the camera is now — a :class:`~engine.camera.Pose`, a
     :class:`~engine.navstate.NavigationState`, a node id (its default view) or None (Earth from

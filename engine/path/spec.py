@@ -76,6 +76,32 @@ class Instruction:
     waypoints: tuple[Instruction, ...] = ()   # states passed through on the way (in order)
     time_s: float | None = None                 # for a waypoint: seconds after the motion starts
 
+    def _key(self) -> tuple[object, ...]:
+        """Every field, arrays and navigation states by their bits (what planning reads)."""
+        position = None if self.position_m is None else np.asarray(self.position_m, dtype=float).tobytes()
+        return (self.index, self.where, self.target_type, self.target, self.height_m, position,
+                _navigation_key(self.navigation_state), self.duration_s, self.path_type,
+                self.use_target_up, self.stop, self.waypoints, self.time_s)
+
+    def __eq__(self, other: object) -> bool:
+        # By value, so that a flight planned from one instruction is known to fit an equal one
+        # (a show's cue copied with another index, a show read twice).
+        if not isinstance(other, Instruction):
+            return NotImplemented
+        return self._key() == other._key()
+
+    def __hash__(self) -> int:
+        return hash(self._key())
+
+
+def _navigation_key(state: Any) -> tuple[object, ...] | None:
+    """A navigation state's fields (vectors by their bits), or None."""
+    if state is None:
+        return None
+    up = None if state.up is None else np.asarray(state.up, dtype=float).tobytes()
+    return (state.anchor, np.asarray(state.position_m, dtype=float).tobytes(), state.aim,
+            state.reference_frame, up, state.yaw_rad, state.pitch_rad, state.timestamp)
+
 
 @dataclass(frozen=True)
 class PathSpec:
@@ -335,9 +361,12 @@ def _lua_table(text: str, source: str) -> Any:
 
 
 def load_spec(spec: Any) -> PathSpec:
-    """A :class:`PathSpec` from a dict, a :class:`PathSpec`, or a JSON / TOML file path."""
+    """A :class:`PathSpec` from a :class:`PathSpec` or an :class:`Instruction` (already checked:
+    used as they are), a dict, or a JSON / TOML / Lua file path (checked here)."""
     if isinstance(spec, PathSpec):
         return spec
+    if isinstance(spec, Instruction):
+        return PathSpec("spec", (spec,))
     if isinstance(spec, dict):
         return parse_spec(spec, "spec")
     if isinstance(spec, (str, Path)):

@@ -4,6 +4,8 @@ path, bit for bit, as planning the spec a second time with the shares written in
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -40,9 +42,10 @@ def _two_plans(cue, scene, start, profile, curve):
     spec = cue.path_spec()
     first = create_path(spec, scene, start=start, profile=profile, curve=curve, allow_collision=True)
     total = sum(s.duration_s for s in first.segments)
-    for ins, seg in zip(spec["Instructions"], first.segments):
-        ins["Duration"] = cue.duration_s * seg.duration_s / total
-    return create_path(spec, scene, start=start, profile=profile, curve=curve, allow_collision=True)
+    shares = tuple(dataclasses.replace(ins, duration_s=cue.duration_s * seg.duration_s / total)
+                   for ins, seg in zip(spec.instructions, first.segments))
+    return create_path(dataclasses.replace(spec, instructions=shares), scene, start=start, profile=profile,
+                       curve=curve, allow_collision=True)
 
 
 def _bits(path, times):

@@ -41,8 +41,8 @@ def test_default_curve_passes_the_waypoints_in_one_motion(tmp_path, scene):
     cue = show.cues[0]
     assert cue.one_motion
     spec = cue.path_spec()
-    assert len(spec["Instructions"]) == 1
-    assert spec["Instructions"][0]["Waypoints"][0]["Time"] == 20.0
+    assert len(spec.instructions) == 1
+    assert spec.instructions[0].waypoints[0].time_s == 20.0
     path, scene = _plan(show, scene)
     assert len(path.segments) == 1 and path.duration == pytest.approx(60.0)
     seg = path.segments[0]
@@ -71,7 +71,7 @@ def test_a_thesis_curve_flies_one_segment_per_waypoint_and_rests_between(tmp_pat
 def test_a_waypoint_with_its_own_duration_makes_segments(tmp_path):
     show = _show(tmp_path, own=", duration_s = 30.0")
     assert not show.cues[0].one_motion
-    assert len(show.cues[0].path_spec()["Instructions"]) == 2
+    assert len(show.cues[0].path_spec().instructions) == 2
 
 
 @pytest.mark.parametrize("kw, key, words", [
@@ -94,4 +94,4 @@ def test_zoom_pan_waypoints_fly_as_segments(tmp_path):
     # ZoomPan solves its duration like Comfort but flies to one target only.
     show = _show(tmp_path, curve='curve = "ZoomPan"')
     assert not show.cues[0].one_motion
-    assert len(show.cues[0].path_spec()["Instructions"]) == 2
+    assert len(show.cues[0].path_spec().instructions) == 2
