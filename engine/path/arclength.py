@@ -48,7 +48,10 @@ def _speed_squared_coefficients(controls_m: np.ndarray) -> np.ndarray:
     a = 3.0 * d0
     b = 6.0 * (d1 - d0)
     q = 3.0 * (d0 - 2.0 * d1 + d2)
-    dot = lambda x, y: np.sum(x * y, axis=1)  # noqa: E731
+    def dot(x: np.ndarray, y: np.ndarray) -> np.ndarray:
+        products: np.ndarray = np.sum(x * y, axis=1)
+        return products
+
     return np.stack([dot(a, a), 2.0 * dot(a, b), dot(b, b) + 2.0 * dot(a, q), 2.0 * dot(b, q),
                      dot(q, q)], axis=1)
 
@@ -107,7 +110,8 @@ class ArcLengthTable:
         if q.ndim - 1 < u.ndim:
             q = q.reshape(q.shape[:-1] + (1,) * (u.ndim - q.ndim + 1) + q.shape[-1:])
         v2 = (((q[..., 4] * u + q[..., 3]) * u + q[..., 2]) * u + q[..., 1]) * u + q[..., 0]
-        return np.sqrt(np.maximum(v2, 0.0))
+        result: np.ndarray = np.sqrt(np.maximum(v2, 0.0))
+        return result
 
     def _integral(self, piece: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
         """Gauss-Legendre integral of the speed over [a, b] on ``piece`` (all arrays (n,))."""
@@ -115,7 +119,8 @@ class ArcLengthTable:
         mid = 0.5 * (b + a)
         u = mid[:, None] + half[:, None] * _GL_X[None, :]
         sp = self.speed(piece, u)
-        return half * _weighted_sum(sp)
+        result: np.ndarray = half * _weighted_sum(sp)
+        return result
 
     def _speed_one(self, piece: int, u: float) -> float:
         """:meth:`speed` at one instant in Python floats (same operations, same bits)."""
@@ -139,16 +144,16 @@ class ArcLengthTable:
         u = np.asarray(u, dtype=float)
         j = np.searchsorted(self._key0, piece * 2.0 + u, side="right") - 1
         j = np.clip(j, 0, len(self.u0) - 1)
-        return self.s0[j] + self._integral(piece, self.u0[j], u)
+        result: np.ndarray = self.s0[j] + self._integral(piece, self.u0[j], u)
+        return result
 
     def invert(self, s_m: np.ndarray, tol_m: float | None = None) -> tuple[np.ndarray, np.ndarray]:
         """(piece, u) at arc length(s) ``s_m``; exact at 0 and at the full length."""
         s = np.clip(np.asarray(s_m, dtype=float), 0.0, self.length_m)
-        if tol_m is None:
-            # Relative to the distance itself: a curve whose handle is 20 m long at a 1e13 m
-            # piece must still put 5 m at 5 m (the far end is walked by the reversed table).
-            tol_m = np.maximum(1e-13 * s, 1e-300)
-        tol_m = np.broadcast_to(np.asarray(tol_m, dtype=float), s.shape)
+        # Relative to the distance itself by default: a curve whose handle is 20 m long at a 1e13 m
+        # piece must still put 5 m at 5 m (the far end is walked by the reversed table).
+        tol = np.broadcast_to(np.maximum(1e-13 * s, 1e-300) if tol_m is None else np.asarray(tol_m, dtype=float),
+                              s.shape)
         j = np.searchsorted(self.s1, s, side="left")
         j = np.minimum(j, len(self.s1) - 1)
         s0, s1, u0, u1 = self.s0[j], self.s1[j], self.u0[j], self.u1[j]
@@ -171,7 +176,7 @@ class ArcLengthTable:
                 break
             ua = u[active]
             f = s0[active] + self._integral(piece[active], u0[active], ua) - s[active]
-            done = np.abs(f) <= tol_m[active]
+            done = np.abs(f) <= tol[active]
             pos = f > 0
             hi[active] = np.where(pos, ua, hi[active])
             lo[active] = np.where(pos, lo[active], ua)

@@ -69,7 +69,8 @@ class BezierSpline:
         """Positions (n, 3) at piece index/indices ``piece`` and parameter(s) ``u`` in [0, 1]."""
         c = self.controls_m[np.asarray(piece)]
         w = bernstein(u)
-        return np.einsum("...k,...kj->...j", w, c)
+        result: np.ndarray = np.einsum("...k,...kj->...j", w, c)
+        return result
 
     def derivative(self, piece: np.ndarray, u: np.ndarray) -> np.ndarray:
         """d position / d u (m per unit parameter), shape (n, 3)."""
@@ -79,7 +80,8 @@ class BezierSpline:
         d0 = c[..., 1, :] - c[..., 0, :]
         d1 = c[..., 2, :] - c[..., 1, :]
         d2 = c[..., 3, :] - c[..., 2, :]
-        return 3.0 * (v * v * d0 + 2.0 * u * v * d1 + u * u * d2)
+        result: np.ndarray = 3.0 * (v * v * d0 + 2.0 * u * v * d1 + u * u * d2)
+        return result
 
     def second_derivative(self, piece: np.ndarray, u: np.ndarray) -> np.ndarray:
         """d^2 position / d u^2, shape (n, 3)."""
@@ -87,7 +89,8 @@ class BezierSpline:
         u = np.asarray(u, dtype=float)[..., None]
         a = c[..., 2, :] - 2.0 * c[..., 1, :] + c[..., 0, :]
         b = c[..., 3, :] - 2.0 * c[..., 2, :] + c[..., 1, :]
-        return 6.0 * ((1.0 - u) * a + u * b)
+        result: np.ndarray = 6.0 * ((1.0 - u) * a + u * b)
+        return result
 
 
 def pieces_from_bezier_points(points: np.ndarray) -> np.ndarray:
@@ -97,7 +100,8 @@ def pieces_from_bezier_points(points: np.ndarray) -> np.ndarray:
     if 3 * k + 1 != len(points) or k < 1:
         raise ValueError(f"a Bezier chain needs 3k + 1 points, got {len(points)}")
     idx = 3 * np.arange(k)[:, None] + np.arange(4)[None, :]
-    return points[idx]
+    result: np.ndarray = points[idx]
+    return result
 
 
 def chordal_catmull_rom(points: np.ndarray) -> np.ndarray:

@@ -16,7 +16,8 @@ import numpy as np
 
 from domepilot.engine.camera import Pose
 from domepilot.engine.errors import CollisionError, NavigationStateError, NodeNotFoundError, SpecError
-from domepilot.engine.path.curves import DEFAULT_CURVE, CurveContext, get_curve
+from domepilot.engine.navstate import NavigationState
+from domepilot.engine.path.curves import DEFAULT_CURVE, Curve, CurveContext, CurveGeometry, get_curve
 from domepilot.engine.path.jump import JumpSegment
 from domepilot.engine.path.path import Path
 from domepilot.engine.path.perceived import nearby_bodies
@@ -30,6 +31,8 @@ from domepilot.engine.path.waypoints import (
     position_waypoint,
     waypoint_from_pose,
 )
+from domepilot.engine.profile import Profile, load_profile
+from domepilot.engine.scene import Scene
 
 MIN_DEFAULT_DURATION_S = 1.0   # the ln(length) rule gives ~0 s for paths of a metre or two
 
@@ -40,15 +43,7 @@ def default_duration_s(length_m: float, duration_scale_s: float, speed_scale: fl
     return max(raw, MIN_DEFAULT_DURATION_S) / speed_scale
 
 
-def _profile(profile: Any):
-    from domepilot.engine.profile import load_profile
-
-    return load_profile(profile)
-
-
-def _start_waypoint(scene, start: Any) -> Waypoint:
-    from domepilot.engine.navstate import NavigationState
-
+def _start_waypoint(scene: Scene, start: Any) -> Waypoint:
     if start is None:
         return home_waypoint(scene)
     if isinstance(start, Waypoint):
@@ -66,7 +61,7 @@ def _start_waypoint(scene, start: Any) -> Waypoint:
     raise SpecError(f"start must be a Pose, a NavigationState, a node id or None, got {type(start).__name__}")
 
 
-def _target_waypoint(scene, ins: Instruction, start: Waypoint,
+def _target_waypoint(scene: Scene, ins: Instruction, start: Waypoint,
                      approach_side: bool = False) -> tuple[Waypoint, str]:
     if ins.target_type == "NavigationState":
         where = f"{ins.where}.NavigationState"
@@ -75,6 +70,8 @@ def _target_waypoint(scene, ins: Instruction, start: Waypoint,
         except (NodeNotFoundError, NavigationStateError) as exc:
             raise SpecError(str(exc)) from None
         return wp, wp.node_id
+    if ins.target is None:      # load_spec asks for a Target wherever the type is not a navigation state
+        raise SpecError(f"{ins.where}.Target: missing")
     try:
         node = scene.node(ins.target, f"{ins.where}.Target")
     except NodeNotFoundError as exc:
@@ -90,24 +87,24 @@ FALLBACKS: tuple[tuple[str, str, dict[str, Any]], ...] = (("rise above the body 
              ("ZoomPan", "ZoomPan", {}))
 
 
-def _proved_m(geometry) -> float:
+def _proved_m(geometry: CurveGeometry) -> float:
     c = geometry.clearance or {}
     return float(c.get("proved_min_clearance_m", math.inf))
 
 
-def _is_clear(geometry) -> bool:
+def _is_clear(geometry: CurveGeometry) -> bool:
     c = geometry.clearance
     return c is None or (not c.get("unrepaired") and _proved_m(geometry) > 0.0)
 
 
-def build_clear(curve_type, name: str, ctx):
+def build_clear(curve_type: Curve, name: str, ctx: CurveContext) -> CurveGeometry:
     """The geometry of ``curve_type`` for ``ctx``; for a curve that proves its clearance and
     could not repair the flight, the first of :data:`FALLBACKS` that clears every body, or else
     the construction with the largest proved bound. The report's repairs say which was flown."""
     geometry = curve_type.build(ctx)
     if not curve_type.proves_clearance or _is_clear(geometry):
         return geometry
-    first = (geometry.clearance.get("unrepaired") or ["no positive bound"])[0]
+    first = ((geometry.clearance or {}).get("unrepaired") or ["no positive bound"])[0]
     tried = [geometry]
     for label, other, changes in FALLBACKS:
         fallback = get_curve(other)
@@ -122,12 +119,12 @@ def build_clear(curve_type, name: str, ctx):
     return max(tried, key=_proved_m)
 
 
-def unsafe_clearance(seg) -> dict | None:
+def unsafe_clearance(seg: Segment | JumpSegment) -> dict[str, Any] | None:
     """For a segment of a curve that proves its clearance whose proved bound is not positive
     (it may enter a body): the body, the bound (m) and a message naming both; else None."""
-    c = seg.geometry.clearance
-    if getattr(seg, "jump", False) or not get_curve(seg.curve).proves_clearance:
+    if isinstance(seg, JumpSegment) or not get_curve(seg.curve).proves_clearance:
         return None         # the thesis curves are kept as published; their report says so
+    c = seg.geometry.clearance
     if c is None or not c.get("unrepaired") or _proved_m(seg.geometry) > 0.0:
         return None
     body = c.get("proved_min_clearance_body")
@@ -137,12 +134,12 @@ def unsafe_clearance(seg) -> dict | None:
     return {"body": body, "proved_min_clearance_m": _proved_m(seg.geometry), "message": message}
 
 
-def _refusals(segments) -> list[str]:
+def _refusals(segments: list[Segment | JumpSegment]) -> list[str]:
     """Messages for segments whose proved clearance bound is not positive (may enter a body)."""
     return [u["message"] for u in map(unsafe_clearance, segments) if u is not None]
 
 
-def create_path(spec: Any, scene, start: Any = None, profile: Any = "monitor",
+def create_path(spec: Any, scene: Scene, start: Any = None, profile: Any = "monitor",
                 curve: str | None = None, allow_collision: bool = False) -> Path:
     """Build the path for ``spec`` in ``scene``: a :class:`PathSpec` or one
     :class:`~engine.path.spec.Instruction` (typed and checked already, as a show's cues hold
@@ -158,7 +155,7 @@ def create_path(spec: Any, scene, start: Any = None, profile: Any = "monitor",
     (the path attached), unless ``allow_collision``.
     """
     parsed: PathSpec = load_spec(spec)
-    prof = _profile(profile)
+    prof = load_profile(profile)
     default_curve = curve if curve is not None else DEFAULT_CURVE
     get_curve(default_curve, "--curve")
     start_jump = parsed.start_state is not None
@@ -173,8 +170,6 @@ def create_path(spec: Any, scene, start: Any = None, profile: Any = "monitor",
     else:
         # A start navigation state that carries a Timestamp (a --start .navstate file) sets the
         # scene time, as a StartState's does: the camera is where it was at that time.
-        from domepilot.engine.navstate import NavigationState
-
         stamp = getattr(start, "timestamp", None) if isinstance(start, NavigationState) else None
         if stamp is not None:
             scene = scene.at(stamp)
@@ -183,7 +178,7 @@ def create_path(spec: Any, scene, start: Any = None, profile: Any = "monitor",
     def duration_rule(length_m: float) -> float:
         return default_duration_s(length_m, prof.duration_scale_s, prof.speed_scale)
 
-    segments: list[Any] = []       # Segments and JumpSegments (duck-typed)
+    segments: list[Segment | JumpSegment] = []
     for ins in parsed.instructions:
         name = ins.path_type or default_curve
         curve_type = get_curve(name, f"{ins.where}.PathType")
@@ -230,9 +225,9 @@ SOLVE_SAMPLES = 2049
 REPORT_FPS = 60.0
 
 
-def comfort_figures(seg, prof, n: int = SOLVE_SAMPLES) -> dict:
+def comfort_figures(seg: Segment, prof: Profile, n: int = SOLVE_SAMPLES) -> dict[str, float]:
     """Largest rates of ``seg`` at its current duration (sampled at ``n`` instants)."""
-    from domepilot.engine.path.quality import motion_series
+    from domepilot.engine.path.quality import motion_series  # here: cycle, quality imports this module
 
     m = motion_series(seg, n, prof.size_change_min_diameter_deg)
     return {"max_angular_speed_deg_s": float(m["angular_speed_deg_s"].max()),
@@ -251,10 +246,10 @@ LIMITS = {"max_angular_speed_deg_s": ("max_angular_speed_deg_s", 1),
 ROLL_NOISE_DEG_S = 0.05        # roll rate below this counts as none (finite differences of look-ats)
 
 
-def comfort_violations(figures: dict, duration_s: float, prof) -> list[dict]:
+def comfort_violations(figures: dict[str, float], duration_s: float, prof: Profile) -> list[dict[str, Any]]:
     """Which of the profile's limits ``figures`` break, by how much, and the shortest duration (s)
     that meets each (every figure scales as a power of 1/T: the motion is a function of t/T)."""
-    out = []
+    out: list[dict[str, Any]] = []
     for key, (field, power) in LIMITS.items():
         value = figures[key]
         limit = float(getattr(prof, field))
@@ -270,7 +265,7 @@ def comfort_violations(figures: dict, duration_s: float, prof) -> list[dict]:
     return out
 
 
-def solve_comfort_duration(seg, prof) -> None:
+def solve_comfort_duration(seg: Segment, prof: Profile) -> None:
     """Lengthen ``seg``'s default duration to the shortest one that meets the profile's limits."""
     default_t = seg.duration_s
     cap = MAX_DURATION_FACTOR * seg.thesis_duration_s
@@ -309,6 +304,8 @@ def retime(path: Path, durations_s: Sequence[float]) -> Path:
     if len(durations_s) != len(path.segments):
         raise ValueError(f"{len(durations_s)} durations for {len(path.segments)} segments")
     for seg, duration_s in zip(path.segments, durations_s):
+        if isinstance(seg, JumpSegment):
+            continue            # a jump takes no time, whatever its share
         seg.set_duration(duration_s)
         seg.explicit_duration = True
         seg.comfort = {}        # a given duration is not solved for comfort

@@ -26,6 +26,8 @@ class _NoGeometry:
 
     repairs: tuple[str, ...] = ()
     clearance: dict[str, Any] | None = None
+    # The two states of control_points_world_m, both passed through (debug drawings read it).
+    knot_mask = np.ones(2, dtype=bool)
 
     @staticmethod
     def max_inversion_error_m(_n: int) -> float:

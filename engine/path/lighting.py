@@ -18,16 +18,23 @@ Figures (angles in degrees, at the scene time):
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING, Any
+
 import numpy as np
 
 from domepilot.engine.camera import angle_between
+
+if TYPE_CHECKING:  # the segment module's report reads this one
+    from domepilot.engine.path.jump import JumpSegment
+    from domepilot.engine.path.segment import Segment
+    from domepilot.engine.scene import Scene
 
 SITE_FACTOR = 1.01        # a target within this many radii of a bigger body's centre is on its surface
 NEAR_FACTOR = 3.0         # the bigger body whose shadow counts: within this many of its radii
 DARK_PHASE_DEG = 120.0    # beyond this the camera sees mostly the night side
 
 
-def end_lighting(scene, seg) -> dict | None:
+def end_lighting(scene: Scene, seg: Segment | JumpSegment) -> dict[str, Any] | None:
     """Lighting figures of ``seg``'s end view (see the module docstring); None without a Sun."""
     if "Sun" not in scene or seg.end.node_id == "Sun":
         return None
@@ -35,7 +42,7 @@ def end_lighting(scene, seg) -> dict | None:
     to_sun = scene.position("Sun") - centre
     # The camera's offset from its node is exact (world axes); no large world coordinates here.
     phase = float(np.degrees(angle_between(seg.end.offset_m, to_sun)))
-    out = {"phase_angle_deg": phase, "sun_elevation_deg": None, "in_shadow": False}
+    out: dict[str, Any] = {"phase_angle_deg": phase, "sun_elevation_deg": None, "in_shadow": False}
     idx = scene.relevant
     big = idx.largest_near(centre, NEAR_FACTOR, float(seg.end.node_radius_m))
     if big is not None:

@@ -18,6 +18,7 @@ from scipy.spatial.transform import Rotation
 
 from domepilot.engine.camera import Pose, forward_of, quat_wxyz, rotation_from_unit_xyzw, up_of
 from domepilot.engine.path.debug import DebugGeometry, debug_geometry
+from domepilot.engine.path.jump import JumpSegment
 from domepilot.engine.path.segment import Segment
 
 if TYPE_CHECKING:  # traversal imports this module
@@ -63,7 +64,7 @@ class PathSamples:
 class Path:
     """Segments in order; see the module docstring for the timeline."""
 
-    def __init__(self, segments: list[Segment], scene: Scene, profile_name: str,
+    def __init__(self, segments: list[Segment | JumpSegment], scene: Scene, profile_name: str,
                  start_jump: bool = False) -> None:
         if not segments:
             raise ValueError("a path needs at least one segment")

@@ -11,14 +11,46 @@ rate its time derivative. All figures are documented in docs/path_engine.md.
 from __future__ import annotations
 
 import math
-from typing import Any
+from typing import TYPE_CHECKING, Any, Protocol
 
 import numpy as np
+import numpy.typing as npt
+from scipy.spatial.transform import Rotation
 
-from domepilot.engine.camera import angle_between, normalize
+from domepilot.engine.camera import angle_between, forward_of, normalize, up_of
 from domepilot.engine.path.build import default_duration_s
+from domepilot.engine.path.jump import JumpSegment
 from domepilot.engine.path.lighting import end_lighting
 from domepilot.engine.path.orientation import POLE_FREE_DEG
+from domepilot.engine.path.segment import Segment, SegmentState
+from domepilot.engine.path.waypoints import Waypoint
+from domepilot.engine.spatial import RelevantIndex
+
+if TYPE_CHECKING:  # the path's report is this module's
+    from domepilot.engine.path.path import Path
+
+FloatArray = npt.NDArray[np.float64]
+
+
+class _Speeds(Protocol):
+    def speed_m_s(self, t_s: npt.ArrayLike) -> FloatArray: ...
+
+
+class Flown(Protocol):
+    """What :func:`motion_series` reads of a flight: a path segment or a recorded flight."""
+
+    @property
+    def duration_s(self) -> float: ...
+    @property
+    def start(self) -> Waypoint: ...
+    @property
+    def end(self) -> Waypoint: ...
+    @property
+    def speed(self) -> _Speeds: ...
+    @property
+    def bodies(self) -> tuple[FloatArray, FloatArray, list[str] | None]: ...
+    def evaluate(self, t_local_s: FloatArray) -> SegmentState: ...
+    def world_position_m(self, state: SegmentState) -> FloatArray: ...
 
 MIN_SAMPLES = 241
 THESIS_DURATION_FACTOR_S = 1.0   # s per e-fold of path length (m): the thesis's own numbers
@@ -34,18 +66,19 @@ def _segment_point_distance(a: np.ndarray, b: np.ndarray, c: np.ndarray) -> np.n
     ac = c[:, None, :] - a[None, :, :]                    # (k, s, 3)
     u = np.clip(np.einsum("ksj,sj->ks", ac, ab) / denom, 0.0, 1.0)
     d = np.linalg.norm(ac - u[..., None] * ab[None], axis=2)
-    return d.min(axis=1)
+    result: np.ndarray = d.min(axis=1)
+    return result
 
 
-def polyline_clearance(points_m: np.ndarray, centres_m: np.ndarray, radii_m: np.ndarray, index=None,
-                       hits_only: bool = False):
+def polyline_clearance(points_m: np.ndarray, centres_m: np.ndarray, radii_m: np.ndarray,
+                       index: RelevantIndex | None = None, hits_only: bool = False) -> tuple[float, int, set[int]]:
     """(min clearance m, index of that body, indices of bodies the polyline enters) for a polyline.
 
     With ``index`` (a RelevantIndex over the same bodies) each chunk of the polyline asks the
     index's trees for candidates instead of testing every body; ``hits_only`` skips the search
     for the nearest body when only collisions matter (the clearance is then inf if none).
     """
-    best, best_i, hits = math.inf, -1, set()
+    best, best_i, hits = math.inf, -1, set[int]()
     if len(centres_m) == 0:
         return best, best_i, hits
     pts = np.asarray(points_m, dtype=float)
@@ -79,7 +112,7 @@ def polyline_clearance(points_m: np.ndarray, centres_m: np.ndarray, radii_m: np.
     return best, best_i, hits
 
 
-def spin_deg_s(rot, forward: np.ndarray, dt: np.ndarray) -> np.ndarray:
+def spin_deg_s(rot: Rotation, forward: np.ndarray, dt: np.ndarray) -> np.ndarray:
     """Image spin (deg/s) per interval: |omega . forward|, the camera's angular velocity along
     the view axis, which turns the whole image about its centre. Each interval's rotation is the
     exact one between its two samples (``R1 R0^-1`` as a rotation vector, world axes) divided by
@@ -88,7 +121,8 @@ def spin_deg_s(rot, forward: np.ndarray, dt: np.ndarray) -> np.ndarray:
         return np.zeros(0)
     step = (rot[1:] * rot[:-1].inv()).as_rotvec()
     mid = normalize(forward[:-1] + forward[1:])
-    return np.degrees(np.abs(np.sum(step * mid, axis=1)) / dt)
+    result: np.ndarray = np.degrees(np.abs(np.sum(step * mid, axis=1)) / dt)
+    return result
 
 
 def _roll_deg(forward: np.ndarray, up: np.ndarray, reference_up: np.ndarray) -> np.ndarray:
@@ -96,13 +130,14 @@ def _roll_deg(forward: np.ndarray, up: np.ndarray, reference_up: np.ndarray) -> 
     right = normalize(np.cross(forward, up))
     ref = reference_up - np.sum(reference_up * forward, axis=1, keepdims=True) * forward
     ref = normalize(ref)
-    return np.degrees(np.arctan2(np.sum(right * ref, axis=1), np.sum(up * ref, axis=1)))
+    result: np.ndarray = np.degrees(np.arctan2(np.sum(right * ref, axis=1), np.sum(up * ref, axis=1)))
+    return result
 
 
 SIZE_MIN_DIAMETER_DEG = 2.0   # bodies smaller than this in view do not count for the size change
 
 
-def motion_series(seg, n: int, min_diameter_deg: float = SIZE_MIN_DIAMETER_DEG) -> dict:
+def motion_series(seg: Flown, n: int, min_diameter_deg: float = SIZE_MIN_DIAMETER_DEG) -> dict[str, Any]:
     """Sampled motion of one segment at ``n`` instants evenly over its motion (segment-local).
 
     Arrays: ``t`` (n,) s; ``position`` (n, 3) world m; ``forward``/``up`` (n, 3);
@@ -116,8 +151,6 @@ def motion_series(seg, n: int, min_diameter_deg: float = SIZE_MIN_DIAMETER_DEG) 
     state = seg.evaluate(t)
     pos = seg.world_position_m(state)
     rot = state.rotation
-    from domepilot.engine.camera import forward_of, up_of
-
     fwd, up = forward_of(rot), up_of(rot)
     dt = np.diff(t)
     ang = angle_between(fwd[:-1], fwd[1:])
@@ -181,12 +214,12 @@ def _time_true_s(flags: np.ndarray, dt: np.ndarray) -> float:
     return float(np.sum(0.5 * (flags[:-1].astype(float) + flags[1:]) * dt))
 
 
-def _jump_report(path: Any, seg: Any) -> dict[str, Any]:
+def _jump_report(path: Path, seg: JumpSegment) -> dict[str, Any]:
     """Figures for an instant jump (``Duration`` 0): no motion, the clearance of where it lands."""
     idx = path.scene.relevant
     at = np.array([seg.end.position_m, seg.end.position_m])
     clearance, body, hits = polyline_clearance(at, idx.positions_m, idx.radii_m, idx if len(idx) > 256 else None)
-    out = {
+    out: dict[str, Any] = {
         "index": seg.index, "target": seg.target, "curve": seg.curve, "jump": True,
         "collisions": len(hits), "collision_bodies": sorted(idx.nodes[i].id for i in hits),
         "min_clearance_m": clearance, "min_clearance_body": idx.nodes[body].id if body >= 0 else None,
@@ -201,9 +234,9 @@ def _jump_report(path: Any, seg: Any) -> dict[str, Any]:
     return out
 
 
-def segment_report(path, seg, fps: float) -> dict:
+def segment_report(path: Path, seg: Segment | JumpSegment, fps: float) -> dict[str, Any]:
     """Figures for one segment (see module docstring); an instant jump has its own."""
-    if getattr(seg, "jump", False):
+    if isinstance(seg, JumpSegment):
         return _jump_report(path, seg)
     n = max(int(math.ceil(seg.duration_s * fps)) + 1, MIN_SAMPLES)
     m = motion_series(seg, n, getattr(seg, "size_min_diameter_deg", SIZE_MIN_DIAMETER_DEG))
@@ -213,7 +246,7 @@ def segment_report(path, seg, fps: float) -> dict:
                                                idx if len(idx) > 256 else None)
     in_view_s = _time_true_s(m["in_view"], dt)
     either_in_view_s = _time_true_s(m["in_view"] | m["start_in_view"], dt)
-    out = {
+    out: dict[str, Any] = {
         "index": seg.index, "target": seg.target, "curve": seg.curve,
         "collisions": len(hits), "collision_bodies": sorted(idx.nodes[i].id for i in hits),
         "min_clearance_m": clearance, "min_clearance_body": idx.nodes[body].id if body >= 0 else None,
@@ -244,7 +277,7 @@ def segment_report(path, seg, fps: float) -> dict:
     return out
 
 
-def quality_report(path, fps: float = 60.0) -> dict:
+def quality_report(path: Path, fps: float = 60.0) -> dict[str, Any]:
     """The whole path's report: worst figures over the segments, plus the per-segment list."""
     segs = [segment_report(path, seg, fps) for seg in path.segments]
     worst_clear = min(segs, key=lambda r: r["min_clearance_m"])

@@ -9,31 +9,38 @@ both ends; the axes say which scaling is used.
 from __future__ import annotations
 
 from pathlib import Path as FilePath
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from domepilot.engine.optional import import_optional
+from domepilot.engine.path.jump import JumpSegment
+from domepilot.engine.path.quality import motion_series
+from domepilot.engine.path.segment import Segment
+from domepilot.engine.profile import Profile, load_profile
+
+if TYPE_CHECKING:
+    from domepilot.engine.path.path import Path
+
 
 def _scaled(points: np.ndarray, origin: np.ndarray, r0: float, log: bool) -> np.ndarray:
-    d = points - origin
+    d: np.ndarray = points - origin
     if not log:
         return d
     r = np.linalg.norm(d, axis=1, keepdims=True)
-    return np.divide(d, r, out=np.zeros_like(d), where=r > 0) * np.log10(1.0 + r / r0)
+    result: np.ndarray = np.divide(d, r, out=np.zeros_like(d), where=r > 0) * np.log10(1.0 + r / r0)
+    return result
 
 
-def plot_path_report(path, profile, out_png: str | FilePath, fps: float = 60.0) -> FilePath:
+def plot_path_report(path: Path, profile: str | Profile, out_png: str | FilePath, fps: float = 60.0) -> FilePath:
     """Write the PNG for ``path`` against ``profile`` (a Profile or name) to ``out_png``; returns it."""
-    from domepilot.engine.optional import import_optional
-
     matplotlib = import_optional("matplotlib", "plots", "the path report plot (--plot)")
     matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    from domepilot.engine.path.quality import motion_series
-    from domepilot.engine.profile import load_profile
+    import matplotlib.pyplot as plt  # here: matplotlib only when plotting
+    from matplotlib.patches import Circle  # here: matplotlib only when plotting
 
     prof = load_profile(profile)
-    series = []
+    series: list[tuple[Segment | JumpSegment, dict[str, Any]]] = []
     for seg in path.segments:
         n = max(int(np.ceil(seg.duration_s * fps)) + 1, 241)
         m = motion_series(seg, n, prof.size_change_min_diameter_deg)
@@ -44,7 +51,7 @@ def plot_path_report(path, profile, out_png: str | FilePath, fps: float = 60.0) 
     span = np.linalg.norm(pos - origin, axis=1).max()
     log = span > 1e3 * r0
     idx = path.scene.relevant
-    near = set()
+    near: set[int] = set()
     for _, m in series:
         for a, b in zip(m["position"][::50], m["position"][50::50]):
             near.update(int(i) for i in idx.near_segment(a, b, 0.0, radius_factor=20.0))
@@ -60,7 +67,7 @@ def plot_path_report(path, profile, out_png: str | FilePath, fps: float = 60.0) 
             ax.plot(c[i], c[j], "o", color="0.4", ms=4)
             ax.annotate(idx.nodes[k].id, (c[i], c[j]), fontsize=7, color="0.3")
             if not log:
-                ax.add_patch(plt.Circle((c[i], c[j]), idx.radii_m[k], color="0.7", alpha=0.5))
+                ax.add_patch(Circle((c[i], c[j]), idx.radii_m[k], color="0.7", alpha=0.5))
         unit = f"log10(1 + r / {r0:.3g} m) about {path.segments[0].start.node_id}" if log else "m"
         ax.set_title(f"{title}, {unit}", fontsize=9)
         ax.set_aspect("equal", adjustable="datalim")

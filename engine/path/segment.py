@@ -84,6 +84,11 @@ class SegmentState:
 class Segment:
     """A path segment from ``start`` to ``end`` along ``geometry``, ``duration_s`` long."""
 
+    # Set by create_path: the bodies near the flight (centres, radii, ids) and the profile's
+    # smallest apparent diameter (deg) that counts for the size change of the report.
+    bodies: tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], list[str] | None]
+    size_min_diameter_deg: float
+
     def __init__(self, index: int, curve_name: str, target: str, start: Waypoint, end: Waypoint,
                  geometry: CurveGeometry, duration_s: float | None, stop: Stop,
                  default_duration: Callable[[float], float], bodies: tuple[np.ndarray, np.ndarray] | None = None,

@@ -22,7 +22,7 @@ import numpy as np
 
 from domepilot import limits as _limits
 from domepilot.engine.errors import NavigationStateError, SpecError
-from domepilot.engine.navstate import MAX_DISTANCE_M
+from domepilot.engine.navstate import MAX_DISTANCE_M, NavigationState
 from domepilot.values import ValueProblem, is_vec3, real
 
 INSTRUCTION_KEYS = ("TargetType", "Target", "Height", "Position", "NavigationState", "Duration",
@@ -49,7 +49,7 @@ class Stop:
     duration_s: float = 0.0
     behavior: str | None = None
 
-    def to_json(self) -> dict:
+    def to_json(self) -> dict[str, Any]:
         out: dict[str, Any] = {"kind": self.kind.value}
         if self.kind is StopKind.DURATION:
             out["duration_s"] = self.duration_s
@@ -129,15 +129,14 @@ MAX_STOP_S = _limits.MAX_STOP_S       # a timed stop: at most the longest show t
 def _number(value: Any, where: str, what: str, *, positive: bool = False,
             non_negative: bool = False, maximum: float | None = None, minimum: float | None = None) -> float:
     try:
-        return real(value, what, positive=positive, non_negative=non_negative, minimum=minimum, maximum=maximum)
+        return float(real(value, what, positive=positive, non_negative=non_negative, minimum=minimum, maximum=maximum))
     except ValueProblem as exc:
         raise SpecError(f"{where}: {exc.detail}") from exc
 
 
-def _navigation_state(value: Any, where: str):
+def _navigation_state(value: Any, where: str) -> NavigationState:
     from domepilot.engine.formats.errors import ExtentError
     from domepilot.engine.formats.navigation import check_extent
-    from domepilot.engine.navstate import NavigationState
 
     try:
         # The same bounds as a show's start_state and a --start file (a slipped exponent in
@@ -376,7 +375,7 @@ def load_spec(spec: Any) -> PathSpec:
         text = read_utf8(p, "a path specification file", error=lambda f, m: SpecError(f"{f}: {m}"))
         from domepilot.userfile import check_tree, load_json, load_toml
 
-        def error(where, message: str) -> SpecError:
+        def error(where: object, message: str) -> SpecError:
             return SpecError(f"{where}: {message}")
 
         if p.suffix.lower() == ".toml":

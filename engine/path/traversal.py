@@ -11,6 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from domepilot.engine.easing import smootherstep
+from domepilot.engine.path.jump import JumpSegment
 from domepilot.engine.path.path import Path, PathPose
 from domepilot.engine.path.segment import Segment
 from domepilot.engine.path.spec import StopKind
@@ -99,7 +100,7 @@ class Traversal:
         self.t_s = new_t
         return self.path.pose(self.t_s)
 
-    def _pose_at_end_of(self, seg: Segment, t_s: float) -> PathPose:
+    def _pose_at_end_of(self, seg: Segment | JumpSegment, t_s: float) -> PathPose:
         self.t_s = t_s
         s = self.path.sample([t_s], np.array([seg.index]))
         return PathPose(s.position[0], s.rotations[0], s.anchor[0], s.offset_m[0], t_s, seg.index,

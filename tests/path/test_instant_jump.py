@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 
 from domepilot.engine.path import create_path
+from domepilot.engine.path.build import share_duration
 
 SPEC = {"Instructions": [{"TargetType": "Node", "Target": "Moon", "Duration": 10},
                          {"TargetType": "Node", "Target": "Mars", "Duration": 0,
@@ -74,3 +75,18 @@ def test_plan_lists_the_jump(tmp_path):
     assert doc["segments"][1]["jump"] is True and doc["segments"][1]["duration"] == 0.0
     at_jump = [s for s in doc["samples"] if s["t"] == 10.0]
     assert [s["segment"] for s in at_jump] == [0, 1]
+
+
+def test_a_path_with_a_jump_draws_its_debug_geometry(jump_path):
+    geo = jump_path.debug_geometry(50)
+    # The jump's two states are its control points, both passed through.
+    assert geo.control_points_m[1].shape == (2, 3) and geo.knot_masks[1].tolist() == [True, True]
+    assert np.array_equal(geo.control_points_m[1][1], jump_path.segments[1].end.position_m)
+
+
+def test_sharing_a_duration_keeps_the_jump_instant(scene):
+    path = share_duration(create_path(SPEC, scene), 60.0)
+    moon, jump, earth = path.segments
+    assert jump.duration_s == 0.0
+    assert moon.duration_s + earth.duration_s == pytest.approx(60.0)
+    assert moon.duration_s / earth.duration_s == pytest.approx(10.0 / 20.0)

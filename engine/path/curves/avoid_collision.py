@@ -16,6 +16,7 @@ Orientation: slerp from the start to the end rotation, held still for the first 
 from __future__ import annotations
 
 import dataclasses
+from typing import Any
 
 import numpy as np
 
@@ -23,7 +24,9 @@ from domepilot.engine.camera import any_perpendicular, normalize
 from domepilot.engine.path.bezier import END, START, TaggedPoints, bernstein, chordal_catmull_rom
 from domepilot.engine.path.certify import ends_inside, required_clearance_m, spline_check
 from domepilot.engine.path.curves.base import Curve, CurveContext, CurveGeometry, register_curve
-from domepilot.engine.path.orientation import SlerpOrientation
+from domepilot.engine.path.curves.zoom_out_overview import PHASE_BREAKS
+from domepilot.engine.path.orientation import AimOrientation, SlerpOrientation
+from domepilot.engine.spatial import RelevantIndex
 
 CLOSE_TO_NODE_FACTOR = 5.0
 BUFFER_FACTOR = 1.0
@@ -47,23 +50,24 @@ def first_contact(a: np.ndarray, b: np.ndarray, centre: np.ndarray, radius: floa
     x = -half_b - np.sqrt(disc)
     if x < 0.0 or x > length:
         return None
-    return a + x * u
+    contact: np.ndarray = a + x * u
+    return contact
 
 
 class _Avoider:
     """The recursive insertion of fig. 7.2 on world positions (decisions only; see build)."""
 
-    def __init__(self, relevant, up: np.ndarray) -> None:
+    def __init__(self, relevant: RelevantIndex, up: np.ndarray) -> None:
         self.idx = relevant
         self.up = up
         self.max_radius = float(np.max(relevant.radii_m)) if len(relevant) else 0.0
 
-    def collision(self, a: np.ndarray, b: np.ndarray):
+    def collision(self, a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, int, float] | None:
         """(contact point, body index, grown radius) of the first body segment a-b hits, or None."""
         if not len(self.idx):
             return None
         cand = self.idx.near_segment(a, b, buffer_m=BUFFER_FACTOR * self.max_radius)
-        best = None
+        best: tuple[float, np.ndarray, int, float] | None = None
         for i in cand:
             c = self.idx.positions_m[i]
             r = float(self.idx.radii_m[i])
@@ -143,9 +147,6 @@ class AvoidCollisionWithLookAt(AvoidCollision):
     name = "AvoidCollisionWithLookAt"
 
     def build(self, ctx: CurveContext) -> CurveGeometry:
-        from domepilot.engine.path.curves.zoom_out_overview import PHASE_BREAKS
-        from domepilot.engine.path.orientation import AimOrientation
-
         geometry = super().build(ctx)
         s, e = ctx.start.offset_m, ctx.end.offset_m
         view_s = s + ctx.start.forward * float(np.linalg.norm(s))
@@ -158,7 +159,8 @@ class AvoidCollisionWithLookAt(AvoidCollision):
         return dataclasses.replace(geometry, orientation=orientation)
 
 
-def _clear_continuous(items: list[tuple[int, np.ndarray]], ctx: CurveContext):
+def _clear_continuous(items: list[tuple[int, np.ndarray]],
+                      ctx: CurveContext) -> tuple[list[tuple[int, np.ndarray]], list[str], dict[str, Any]]:
     """The thesis checks the straight control segments; the Catmull-Rom curve between the points
     can still cut through a body (ISS -> Moon dipped 26 km into the Earth). Check the continuous
     curve with the hull bound of :mod:`engine.path.certify` (the default curve's proof) and insert

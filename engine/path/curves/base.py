@@ -12,7 +12,7 @@ import difflib
 from abc import ABC, abstractmethod
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, ClassVar
+from typing import TYPE_CHECKING, Any, ClassVar
 
 import numpy as np
 
@@ -36,18 +36,20 @@ class CurveContext:
     relevant: RelevantIndex   # the collision index at the scene time
     roll_removal: bool = True
     clearance_factor: float = 0.1          # required clearance in radii (curves that prove it)
-    waypoints: tuple = ()                  # intermediate Waypoints passed in one motion
+    waypoints: tuple[Waypoint, ...] = ()                  # intermediate Waypoints passed in one motion
     rise: bool = False                     # fallback: rise above the body at each end first
 
     @property
     def node_delta_m(self) -> np.ndarray:
         """End node centre minus start node centre (world axes, m)."""
-        return self.end.node_position_m - self.start.node_position_m
+        result: np.ndarray = self.end.node_position_m - self.start.node_position_m
+        return result
 
     def world(self, tag: int, offset_m: np.ndarray) -> np.ndarray:
         """World position of an offset in frame ``tag``."""
         base = self.start.node_position_m if tag == START else self.end.node_position_m
-        return base + offset_m
+        result: np.ndarray = base + offset_m
+        return result
 
     def local(self, world_m: np.ndarray) -> tuple[int, np.ndarray]:
         """(tag, offset) for a world point: the frame of the nearer end node."""
@@ -67,8 +69,8 @@ class CurveGeometry:
     orientation: OrientationModel
     knot_mask: np.ndarray                                # which points the curve passes through
     perceived_speed: bool = False                        # speed proportional to the distance to surfaces
-    repairs: tuple = ()                                  # what the collision repair changed (report)
-    clearance: dict | None = None                        # proved clearance figures (report)
+    repairs: tuple[str, ...] = ()                                  # what the collision repair changed (report)
+    clearance: dict[str, Any] | None = None                        # proved clearance figures (report)
     waypoint_mask: np.ndarray | None = None              # knots that are start / waypoints / end
 
 

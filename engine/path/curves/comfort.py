@@ -26,17 +26,22 @@ the view's angular rates scale as 1/T (the duration solve relies on it).
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 
 import numpy as np
 from scipy.interpolate import CubicSpline
 from scipy.linalg import solve_banded
 
 from domepilot.engine.camera import any_perpendicular, normalize
-from domepilot.engine.path.bezier import END, START, TaggedPoints
-from domepilot.engine.path.certify import ends_inside, required_clearance_m, spline_check
+from domepilot.engine.path.bezier import END, START, TaggedPoints, bernstein
+from domepilot.engine.path.certify import Violation, ends_inside, required_clearance_m, spline_check
 from domepilot.engine.path.curves.base import Curve, CurveContext, CurveGeometry, register_curve
-from domepilot.engine.path.orientation import ComfortOrientation, SplineOrientation
+from domepilot.engine.path.orientation import ComfortOrientation, OrientationModel, SplineOrientation
 from domepilot.engine.path.waypoints import PROXIMITY_FACTOR
+from domepilot.engine.spatial import RelevantIndex
+
+# A knot: (frame tag, offset m, local scale m, is a waypoint to pass exactly).
+Knot = tuple[int, np.ndarray, float, bool]
 
 RADIAL_FACTOR = 5.0           # within this many radii of its node a knot leaves / arrives radially (farther
                               # out, e.g. from 10 radii, a radial leg then a bend sweeps the view: Earth -> ISS)
@@ -50,8 +55,8 @@ TURN_CLIMB_DEG = 15.0         # a leave / arrive direction turned away from a bo
 GRADE = 3.0                   # graded knots: neighbouring chords differ by at most about this factor
 
 
-def _graded(items: list, node_delta_m: np.ndarray, d_start: np.ndarray | None = None,
-            d_end: np.ndarray | None = None) -> tuple[list, np.ndarray]:
+def _graded(items: list[Knot], node_delta_m: np.ndarray, d_start: np.ndarray | None = None,
+            d_end: np.ndarray | None = None) -> tuple[list[Knot], np.ndarray]:
     """Knots with extra points on each chord, spaced geometrically away from both of its knots.
 
     ``items``: knots (tag, offset m, local scale m, is a waypoint). A C2 spline through knots
@@ -185,11 +190,11 @@ class Comfort(Curve):
         if d_end is not None:
             d_end = turn_away(ctx.relevant, ctx.end.position_m, d_end, reach)
         # Knots: (tag, offset, local scale m, is a waypoint to pass exactly).
-        knots: list[tuple[int, np.ndarray, float, bool]] = [(START, s, max(np.linalg.norm(s), rs), True)]
+        knots: list[Knot] = [(START, s, max(float(np.linalg.norm(s)), rs), True)]
         for wp in ctx.waypoints:
             tag, off = ctx.local(wp.position_m)
-            knots.append((tag, off, max(np.linalg.norm(wp.offset_m), wp.node_radius_m), True))
-        knots.append((END, e, max(np.linalg.norm(e), re), True))
+            knots.append((tag, off, max(float(np.linalg.norm(wp.offset_m)), wp.node_radius_m), True))
+        knots.append((END, e, max(float(np.linalg.norm(e)), re), True))
         smooth = len(ctx.waypoints) > 0
         idx = ctx.relevant
         start_w, end_w = ctx.start.position_m, ctx.end.position_m
@@ -206,14 +211,14 @@ class Comfort(Curve):
                 d_end = up_e[1] if d_end is not None else None
         inside = ends_inside(idx, start_w, end_w)
 
-        def make(items):
+        def make(items: list[Knot]) -> Callable[[np.ndarray], np.ndarray]:
             scales = np.array([k[2] for k in items])
             if smooth:
                 return lambda pts: _c2_scipy(pts, d_start, d_end)
             return lambda pts: _c2_controls(pts, d_start, d_end, (scales[0], scales[-1]))
 
         repairs: list[str] = []
-        violations = []
+        violations: list[Violation] = []
         lower, body = np.inf, -1
         for attempt in range(MAX_REPAIRS + 1):
             if smooth or len(knots) == 2:
@@ -232,6 +237,7 @@ class Comfort(Curve):
             repairs.append(f"knot beside {idx.nodes[v.body].id} "
                            f"(clearance {v.clearance_m:.4g} m < {v.required_m:.4g} m on piece {v.piece})")
         waypoint_mask = np.array([k[3] for k in flown])
+        orientation: OrientationModel
         if smooth:
             orientation = SplineOrientation(ctx.start.rotation, ctx.end.rotation,
                                             tuple(wp.rotation for wp in ctx.waypoints),
@@ -250,9 +256,7 @@ class Comfort(Curve):
                              waypoint_mask=waypoint_mask)
 
     @staticmethod
-    def _avoid_knot(ctx: CurveContext, ctrl: np.ndarray, v, required: np.ndarray):
-        from domepilot.engine.path.bezier import bernstein
-
+    def _avoid_knot(ctx: CurveContext, ctrl: np.ndarray, v: Violation, required: np.ndarray) -> Knot:
         idx = ctx.relevant
         c = idx.positions_m[v.body]
         r = float(idx.radii_m[v.body])
@@ -277,7 +281,7 @@ class Comfort(Curve):
         return (tag, off, height, False)
 
 
-def _rise_knot(ctx: CurveContext, point_m: np.ndarray, required: np.ndarray):
+def _rise_knot(ctx: CurveContext, point_m: np.ndarray, required: np.ndarray) -> tuple[Knot, np.ndarray] | None:
     """(knot straight above ``point_m`` over the body whose surface is nearest, the outward
     normal there) when that body is within ``SAME_BODY_FACTOR`` radii; else None. The knot sits
     ``AVOID_HEIGHT_FACTOR`` radii (plus twice the required clearance) above the surface, or at the
@@ -298,7 +302,7 @@ def _rise_knot(ctx: CurveContext, point_m: np.ndarray, required: np.ndarray):
     return (tag, off, height, False), n
 
 
-def turn_away(idx, point_m: np.ndarray, d: np.ndarray, reach_m: float, passes: int = 4) -> np.ndarray:
+def turn_away(idx: RelevantIndex, point_m: np.ndarray, d: np.ndarray, reach_m: float, passes: int = 4) -> np.ndarray:
     """The leave (or arrive) direction ``d`` (unit) from ``point_m`` (world m), turned away from
     each body the ray ``point + x d`` (0 < x < ``reach_m``) would enter: along the body's
     horizon (``d`` with its downward part removed), climbing at ``TURN_CLIMB_DEG``.

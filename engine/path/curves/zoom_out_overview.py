@@ -20,10 +20,12 @@ Where start and end share a node there is no overview to give; the segment falls
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import numpy as np
 
 from domepilot.engine.camera import any_perpendicular, normalize
-from domepilot.engine.path.bezier import END, START, TaggedPoints, pieces_from_bezier_points
+from domepilot.engine.path.bezier import END, START, TaggedPoints, bernstein, pieces_from_bezier_points
 from domepilot.engine.path.curves.base import Curve, CurveContext, CurveGeometry, register_curve
 from domepilot.engine.path.orientation import AimOrientation
 
@@ -34,7 +36,8 @@ PHASE_BREAKS = np.array([0.0, 0.2, 0.8, 1.0])
 
 
 def _perpendicular_part(v: np.ndarray, axis: np.ndarray) -> np.ndarray:
-    return v - np.dot(v, axis) * axis
+    result: np.ndarray = v - np.dot(v, axis) * axis
+    return result
 
 
 # Check points on a piece: even in u, plus log-spaced towards both ends, because a piece that
@@ -46,8 +49,7 @@ _MAX_SHORTENINGS = 12
 
 def _piece_collides(ctx: CurveContext, controls_world: np.ndarray) -> bool:
     """Whether the cubic Bezier piece (4, 3) (world, m) enters any relevant body."""
-    from domepilot.engine.path.bezier import bernstein
-    from domepilot.engine.path.quality import polyline_clearance
+    from domepilot.engine.path.quality import polyline_clearance  # here: cycle, quality -> build -> curves
 
     idx = ctx.relevant
     if not len(idx):
@@ -56,7 +58,7 @@ def _piece_collides(ctx: CurveContext, controls_world: np.ndarray) -> bool:
     return bool(polyline_clearance(pts, idx.positions_m, idx.radii_m, idx, hits_only=True)[2])
 
 
-def _clear_handle(ctx: CurveContext, piece_world, handle: np.ndarray, towards: np.ndarray) -> np.ndarray:
+def _clear_handle(ctx: CurveContext, piece_world: Callable[[np.ndarray], np.ndarray], handle: np.ndarray, towards: np.ndarray) -> np.ndarray:
     """The outward handle if its piece misses every body; else the first of: the handle turned
     towards the middle knot (half way, then fully), the handle halved again and again."""
     if not _piece_collides(ctx, piece_world(handle)):

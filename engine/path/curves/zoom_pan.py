@@ -51,13 +51,17 @@ from dataclasses import dataclass
 from functools import cached_property
 
 import numpy as np
+import numpy.typing as npt
+from scipy.spatial import cKDTree
 from scipy.spatial.transform import Rotation
 
 from domepilot.engine.camera import any_perpendicular, forward_of, look_at_rotation, normalize, slerp, up_of
 from domepilot.engine.easing import smootherstep_with_slope
+from domepilot.engine.motion import ECLIPTIC_TO_ICRF
 from domepilot.engine.path.bezier import END, START, TaggedPoints, pieces_from_bezier_points
-from domepilot.engine.path.certify import ends_inside, required_clearance_m, spline_check
+from domepilot.engine.path.certify import Violation, ends_inside, required_clearance_m, spline_check
 from domepilot.engine.path.curves.base import Curve, CurveContext, CurveGeometry, register_curve
+from domepilot.engine.path.curves.comfort import Comfort
 from domepilot.engine.path.orientation import (
     TWIST_SAMPLES,
     OrientationModel,
@@ -66,6 +70,8 @@ from domepilot.engine.path.orientation import (
     pole_twist,
     twist_up,
 )
+from domepilot.engine.path.waypoints import Waypoint
+from domepilot.engine.rotation_models import ROTATION_MODELS
 
 RHO = math.sqrt(2.0)          # zoom / pan trade-off (van Wijk & Nuij's user study: ~1.4)
 PURE_ZOOM_RATIO = 1e-9        # a pan below this x the zoom is none (the closed form divides by u1)
@@ -139,22 +145,25 @@ class OptimalZoomPan:
                             self.w1_m * np.exp(-k * self.rho * (self.length - s)))
         a, b = self._sigma(s)
         r0, r1 = self.r
-        return np.where(s <= 0.5 * self.length, self.w0_m * np.cosh(r0) / np.cosh(a),
-                        self.w1_m * np.cosh(r1) / np.cosh(b))
+        width: np.ndarray = np.where(s <= 0.5 * self.length, self.w0_m * np.cosh(r0) / np.cosh(a),
+                                     self.w1_m * np.cosh(r1) / np.cosh(b))
+        return width
 
     def pan(self, s: np.ndarray) -> np.ndarray:
         """Pan u(s) from the start (m)."""
         s = np.asarray(s, float)
         if self.pure_zoom:
             return self.pan_m * s / self.length if self.length > 0 else np.zeros_like(s)
-        return self.w(s) * np.sinh(self.rho * s) / (self.rho ** 2 * np.cosh(self.r[0]))
+        result: np.ndarray = self.w(s) * np.sinh(self.rho * s) / (self.rho ** 2 * np.cosh(self.r[0]))
+        return result
 
     def remaining(self, s: np.ndarray) -> np.ndarray:
         """Pan still to go, u1 - u(s) (m), computed from the end (exact near it)."""
         s = np.asarray(s, float)
         if self.pure_zoom:
             return self.pan_m * (self.length - s) / self.length if self.length > 0 else np.zeros_like(s)
-        return self.w(s) * np.sinh(self.rho * (self.length - s)) / (self.rho ** 2 * np.cosh(self.r[1]))
+        result: np.ndarray = self.w(s) * np.sinh(self.rho * (self.length - s)) / (self.rho ** 2 * np.cosh(self.r[1]))
+        return result
 
     def dw_ds(self, s: np.ndarray) -> np.ndarray:
         s = np.asarray(s, float)
@@ -231,25 +240,22 @@ def _swing(d_from: np.ndarray, d_to: np.ndarray, weight: np.ndarray, dweight: np
 # -- the lift direction -------------------------------------------------------------------------
 
 def _ecliptic_north() -> np.ndarray:
-    from domepilot.engine.motion import ECLIPTIC_TO_ICRF
-
-    return ECLIPTIC_TO_ICRF.apply([0.0, 0.0, 1.0])
+    result: np.ndarray = ECLIPTIC_TO_ICRF.apply([0.0, 0.0, 1.0])
+    return result
 
 
 def _pole(body_id: str) -> np.ndarray | None:
     """The body's IAU north pole (ICRF, unit) at J2000; None without a rotation model. The poles
     drift by less than 0.01 deg per year: the epoch does not matter for an overview."""
-    from domepilot.engine.rotation_models import ROTATION_MODELS
-
     model = ROTATION_MODELS.get(body_id)
     if model is None:
         return None
-    a, d, _ = model.angles_deg(np.array(0.0))
-    a, d = math.radians(float(a)), math.radians(float(d))
+    a_deg, d_deg, _ = model.angles_deg(np.array(0.0))
+    a, d = math.radians(float(a_deg)), math.radians(float(d_deg))
     return np.array([math.cos(d) * math.cos(a), math.cos(d) * math.sin(a), math.sin(d)])
 
 
-def _system(ctx: CurveContext, wp) -> str | None:
+def _system(ctx: CurveContext, wp: Waypoint) -> str | None:
     """The planet (or 'Sun') a waypoint's node belongs to: a planet itself, a moon's parent, or the
     planet a spacecraft / site lies within ``SYSTEM_FACTOR`` radii of; None elsewhere."""
     idx = ctx.relevant
@@ -301,7 +307,7 @@ def lift_direction(ctx: CurveContext) -> tuple[np.ndarray, str]:
     if pole is None and _in_solar_system(ctx):
         pole, rule = _ecliptic_north(), "ecliptic north"
     side = ctx.start.offset_m - np.dot(ctx.start.offset_m, e) * e
-    if np.linalg.norm(side) < 1e-9 * max(np.linalg.norm(ctx.start.offset_m), 1e-300):
+    if np.linalg.norm(side) < 1e-9 * max(float(np.linalg.norm(ctx.start.offset_m)), 1e-300):
         side = ctx.start.up - np.dot(ctx.start.up, e) * e
     if np.linalg.norm(side) < 1e-9:
         side = any_perpendicular(e)
@@ -366,9 +372,7 @@ class ZoomPanOrientation(OrientationModel):
         self._twist: tuple[np.ndarray | None, np.ndarray | None] = (None, None)
 
     @cached_property
-    def _trees(self):
-        from scipy.spatial import cKDTree
-
+    def _trees(self) -> tuple[cKDTree, ...]:
         return tuple(cKDTree(k) for k in self._knots)
 
     def s_from_positions(self, offsets_m: np.ndarray, frames: np.ndarray) -> np.ndarray:
@@ -417,7 +421,8 @@ class ZoomPanOrientation(OrientationModel):
         """The focus (n, 3) as an offset from the node of ``frame`` (world axes, m)."""
         frame = np.asarray(frame, int)
         along = np.where(frame == START, self.model.pan(s), -self.model.remaining(s))
-        return along[:, None] * self.line[None, :]
+        result: np.ndarray = along[:, None] * self.line[None, :]
+        return result
 
     def forward(self, tau: np.ndarray, offsets_m: np.ndarray, frame: np.ndarray) -> np.ndarray:
         tau = np.atleast_1d(np.asarray(tau, float))
@@ -439,7 +444,7 @@ class ZoomPanOrientation(OrientationModel):
             fwd = self.forward(taus, offsets_m, frames)
             self._twist = pole_twist(taus, fwd, np.broadcast_to(self.reference.at(taus), fwd.shape))
 
-    def rotation(self, f, offsets_m, frame) -> Rotation:
+    def rotation(self, f: npt.ArrayLike, offsets_m: np.ndarray, frame: np.ndarray) -> Rotation:
         tau = np.atleast_1d(np.asarray(f, float))
         fwd = self.forward(tau, offsets_m, frame)
         if not self.roll_removal:
@@ -523,7 +528,6 @@ class ZoomPan(Curve):
                      or float(np.linalg.norm(delta)) <= PURE_ZOOM_RATIO * max(w0, w1, 1e-300))
         if same_node or w0 <= 0.0 or w1 <= 0.0:
             # One node (or a camera at a node's centre): no line to pan along, nothing to zoom from.
-            from domepilot.engine.path.curves.comfort import Comfort
             return Comfort().build(ctx)
         model = zoom_pan_model(ctx)
         blend = EndBlend.for_length(model.length)
@@ -534,7 +538,7 @@ class ZoomPan(Curve):
         required = required_clearance_m(idx, ctx.clearance_factor, start_w, end_w)
         inside = ends_inside(idx, start_w, end_w)
         repairs: list[str] = []
-        best = None
+        best: tuple[float, _Flight, list[Violation], float, int, float] | None = None
         for turn in LIFT_TURNS_DEG:
             lift = Rotation.from_rotvec(math.radians(turn) * e).apply(base)
             flight = _flight(ctx, model, blend, lift)
@@ -548,6 +552,7 @@ class ZoomPan(Curve):
             v = min(violations, key=lambda x: x.clearance_m - x.required_m)
             repairs.append(f"lift turned {turn:+.0f} deg about the line entered {idx.nodes[v.body].id} "
                            f"(clearance {v.clearance_m:.4g} m < {v.required_m:.4g} m on piece {v.piece})")
+        assert best is not None     # LIFT_TURNS_DEG is not empty
         _, flight, violations, lower, body, turn = best
         if turn != 0.0 or repairs:
             repairs.append(f"flown with the lift turned {turn:+.0f} deg about the line ({rule})")
