@@ -23,7 +23,7 @@ import numpy as np
 from domepilot import limits as _limits
 from domepilot.engine.errors import NavigationStateError, SpecError
 from domepilot.engine.navstate import MAX_DISTANCE_M, NavigationState
-from domepilot.values import ValueProblem, is_vec3, real
+from domepilot.values import ValueProblem, is_real, is_vec3, real
 
 INSTRUCTION_KEYS = ("TargetType", "Target", "Height", "Position", "NavigationState", "Duration",
                     "PathType", "UseTargetUpDirection", "Stop", "Waypoints", "StartState")
@@ -249,7 +249,7 @@ def parse_instruction(data: Any, index: int, source: str, stop_at_targets: bool 
     if "Duration" in data:
         d = data["Duration"]
         # OpenSpace's createPath: a duration of zero is an instant jump to the end state.
-        instant = isinstance(d, (int, float)) and not isinstance(d, bool) and d == 0
+        instant = is_real(d) and d == 0
         kw["duration_s"] = 0.0 if instant else _number(
             d, f"{where}.Duration", "0 (an instant jump) or a positive number of seconds",
             positive=True, maximum=MAX_FLIGHT_S, minimum=_limits.MIN_TIME_STEP_S)
