@@ -1,10 +1,13 @@
-"""A full disk never ends a show: the event log and the exhibit's state.json on a small tmpfs.
+"""A full disk never ends a show: the event log and the exhibit's state.json on a full disk.
 
-The file system is a real tmpfs mounted by the test (root, Linux); where mounting is not allowed
-the tests are skipped (the stand-in below covers the event log alone: writes through a quota).
-The disk is filled up to the last byte before the show; space is freed when the first warning is
-logged, and the retry interval is set to 0, so the log and the state file must resume during
-the show. Each line of the log is whole JSON, none is lost, the show finishes.
+Two disks, each test on both: a real 256 KiB tmpfs mounted by the test (root, Linux; skipped
+where mounting is not allowed), and a stand-in that runs everywhere: the ``os`` module of the
+one writer module (console/runner/events.py for the event log, engine/formats/atomic.py for
+state.json and health.json) is replaced by one whose writes fail with ENOSPC once the bytes
+left are used up, a write that starts with room writing only what fits, as a real file system
+does at its last bytes. The disk is filled before the show; space is freed when the first
+warning is logged, and the retry interval is set to 0, so the log and the state file must
+resume during the show. Each line of the log is whole JSON, none is lost, the show finishes.
 """
 
 from __future__ import annotations
@@ -50,14 +53,110 @@ class SmallDisk:
         self.filler.unlink(missing_ok=True)
 
 
-@pytest.fixture
-def small_disk(tmp_path):
+class StandInDisk:
+    """A folder whose writes through the patched writer modules fail with ENOSPC while it is
+    full: ``fill(room_bytes)`` leaves that many bytes, ``free()`` ends the outage."""
+
+    def __init__(self, path: Path) -> None:
+        self.path = path
+        self.room: int | None = None      # None: as much room as the real disk has
+
+    def fill(self, room_bytes: int = 0) -> None:
+        self.room = room_bytes
+
+    def free(self) -> None:
+        self.room = None
+
+    def take(self, wanted: int) -> int:
+        """Bytes of a ``wanted``-byte write that fit (all of them when not full)."""
+        if self.room is None:
+            return wanted
+        n = min(wanted, self.room)
+        self.room -= n
+        return n
+
+
+def _enospc() -> OSError:
+    return OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
+
+
+class _FileOnAFullDisk:
+    """A text file from ``os.fdopen`` whose writes stop where the stand-in disk is full."""
+
+    def __init__(self, fh, disk: StandInDisk) -> None:
+        self._fh, self._disk = fh, disk
+
+    def write(self, text: str) -> int:
+        size = len(text.encode("utf-8"))
+        if self._disk.take(size) < size:
+            raise _enospc()
+        return self._fh.write(text)
+
+    def __getattr__(self, name: str):
+        return getattr(self._fh, name)
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self._fh.close()
+
+
+class _OsOnAFullDisk:
+    """``os`` as one writer module sees it: ``write`` and the files of ``fdopen`` go through the
+    stand-in disk; everything else is the real module."""
+
+    def __init__(self, disk: StandInDisk) -> None:
+        self._disk = disk
+
+    def __getattr__(self, name: str):
+        return getattr(os, name)
+
+    def write(self, fd: int, data) -> int:
+        n = self._disk.take(len(data))
+        if n == 0 and len(data):
+            raise _enospc()
+        return os.write(fd, bytes(data[:n]))
+
+    def fdopen(self, fd: int, *args, **kwargs):
+        return _FileOnAFullDisk(os.fdopen(fd, *args, **kwargs), self._disk)
+
+
+def _tmpfs(tmp_path: Path):
     mnt = tmp_path / f"disk-{uuid.uuid4().hex[:6]}"
     mnt.mkdir()
     done = subprocess.run(["mount", "-t", "tmpfs", "-o", "size=256k", "tmpfs", str(mnt)],
                           capture_output=True, text=True)
     if done.returncode != 0:
-        pytest.skip(f"cannot mount a tmpfs here ({done.stderr.strip() or done.returncode})")
+        pytest.skip(f"cannot mount a tmpfs here ({done.stderr.strip() or done.returncode}); "
+                    "the stand-in disk runs the same test")
+    return mnt
+
+
+@pytest.fixture
+def small_disk(tmp_path):
+    """The real tmpfs (for the writers the stand-in does not patch)."""
+    mnt = _tmpfs(tmp_path)
+    try:
+        yield SmallDisk(mnt)
+    finally:
+        subprocess.run(["umount", "-l", str(mnt)], capture_output=True)
+
+
+@pytest.fixture(params=["tmpfs", "stand-in"])
+def full_disk(request, tmp_path, monkeypatch):
+    """Each test on the real tmpfs and on the stand-in disk."""
+    if request.param == "stand-in":
+        from domepilot.console.runner import events as events_module
+        from domepilot.engine.formats import atomic as atomic_module
+
+        disk = StandInDisk(tmp_path / "stand-in")
+        disk.path.mkdir()
+        for module in (events_module, atomic_module):
+            monkeypatch.setattr(module, "os", _OsOnAFullDisk(disk))
+        yield disk
+        return
+    mnt = _tmpfs(tmp_path)
     try:
         yield SmallDisk(mnt)
     finally:
@@ -67,7 +166,7 @@ def small_disk(tmp_path):
 class FreeOnWarning(logging.Handler):
     """Frees the disk at the first warning that names ``words`` (and counts those warnings)."""
 
-    def __init__(self, disk: SmallDisk, words: str) -> None:
+    def __init__(self, disk: SmallDisk | StandInDisk, words: str) -> None:
         super().__init__(logging.WARNING)
         self.disk, self.words, self.count, self.messages = disk, words, 0, []
 
@@ -86,16 +185,20 @@ def _lines(path: Path) -> list[dict]:
 
 
 @pytest.mark.timeout(60)
-def test_the_event_log_never_holds_half_a_line_and_resumes_in_order(small_disk, monkeypatch):
+def test_the_event_log_never_holds_half_a_line_and_resumes_in_order(full_disk, monkeypatch):
     from domepilot.console.runner import events as events_module
     from domepilot.console.runner.events import EventLog
 
     monkeypatch.setattr(events_module, "LOG_RETRY_S", 3600.0)   # no retry until we say so
+    small_disk = full_disk
     path = small_disk.path / "events.jsonl"
     log = EventLog(path)
     for i in range(3):
         log.write("note", i, reason="before")
-    small_disk.fill()
+    if isinstance(small_disk, StandInDisk):
+        small_disk.fill(1000)                    # ten lines and a bit: the last one is cut
+    else:
+        small_disk.fill()
     for i in range(3, 200):                      # the page's slack fills mid-line, then ENOSPC
         log.write("note", i, reason="x" * 40)
     assert log.failing
@@ -109,7 +212,7 @@ def test_the_event_log_never_holds_half_a_line_and_resumes_in_order(small_disk, 
 
 
 @pytest.mark.timeout(120)
-def test_play_on_a_full_disk_finishes_the_show_and_the_log_resumes(small_disk, tmp_path, capsys, monkeypatch):
+def test_play_on_a_full_disk_finishes_the_show_and_the_log_resumes(full_disk, tmp_path, capsys, monkeypatch):
     from domepilot.console.runner import events as events_module
 
     monkeypatch.setattr(events_module, "LOG_RETRY_S", 0.0)
@@ -120,6 +223,7 @@ def test_play_on_a_full_disk_finishes_the_show_and_the_log_resumes(small_disk, t
     status, _, err = run_cli(capsys, argv + ["--events", tmp_path / "baseline.jsonl"])   # a disk with room
     assert status == 0, err
     baseline = _lines(tmp_path / "baseline.jsonl")
+    small_disk = full_disk
     handler = FreeOnWarning(small_disk, "cannot write")
     logging.getLogger("domepilot.events").addHandler(handler)
     small_disk.fill()
@@ -138,10 +242,11 @@ def test_play_on_a_full_disk_finishes_the_show_and_the_log_resumes(small_disk, t
 
 
 @pytest.mark.timeout(120)
-def test_exhibit_on_a_full_disk_keeps_playing_and_writes_its_state_when_it_can(small_disk, capsys, monkeypatch):
+def test_exhibit_on_a_full_disk_keeps_playing_and_writes_its_state_when_it_can(full_disk, capsys, monkeypatch):
     from domepilot.console.exhibit import supervisor as supervisor_module
 
     monkeypatch.setattr(supervisor_module, "STATE_RETRY_S", 0.0)
+    small_disk = full_disk
     handler = FreeOnWarning(small_disk, "could not write")
     logging.getLogger("exhibit").addHandler(handler)
     state = small_disk.path / "state"
@@ -150,14 +255,17 @@ def test_exhibit_on_a_full_disk_keeps_playing_and_writes_its_state_when_it_can(s
     try:
         status, _, err = run_cli(capsys, [
             "exhibit", ROOT / "shows" / "schedules" / "museum_day.toml", "--dry-run", "--clock", "virtual",
-            "--speed", "600", "--start", "2026-12-19T09:59:50", "--until", "2026-12-19T10:03:00",
+            "--speed", "600", "--start", "2026-12-19T09:59:50", "--until", "2026-12-19T10:08:00",
             "--state-dir", state])
     finally:
         logging.getLogger("exhibit").removeHandler(handler)
     assert status == 0, err
     assert handler.count >= 1 and any("written again" in m for m in handler.messages)
     doc = json.loads((state / "state.json").read_text(encoding="utf-8"))
-    assert doc["current"]["entry"] == "tour" or doc["counts"].get("shows_run", 0) >= 1
+    # the 10:00 tour (4 cues of 60 s, each GO-stop given its GO after 10 s) ran to its end
+    assert doc["counts"].get("shows_run") == 1 and doc["current"] is None, doc
+    assert doc["done"] == ["tour@2026-12-19T09:00:00Z"]
+    assert json.loads((state / "health.json").read_text(encoding="utf-8"))["counts"]["shows_run"] == 1
     assert not [p for p in state.iterdir() if p.name.startswith(".") or p.suffix == ".tmp"], \
         "a temporary file was left behind"
 
