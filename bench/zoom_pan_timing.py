@@ -17,7 +17,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from domepilot.engine.path import create_path  # noqa: E402
 from domepilot.engine.path.build import COMFORT_MARGIN, MAX_DURATION_FACTOR, comfort_figures, comfort_violations  # noqa: E402
-from domepilot.engine.path.perceived import effective_distance_m  # noqa: E402
+from domepilot.engine.path.perceived import PerceivedSpeedProfile, effective_distance_m  # noqa: E402
 from domepilot.engine.path.speed import TransferFunction  # noqa: E402
 from domepilot.engine.profile import load_profile  # noqa: E402
 from domepilot.engine.scene import Scene  # noqa: E402
@@ -39,7 +39,8 @@ def perceived_h(seg):
         tot += float(np.sum(np.diff(x) * 0.5 * (1 / h[:-1] + 1 / h[1:])))
     return tot
 
-class UniformS:
+class UniformS(PerceivedSpeedProfile):
+    # A stand-in for the engine's perceived-speed profile: the segment evaluates its distances_m.
     """Arc length with the van Wijk s advancing as S * F(tau) (the engine's C2 ease, 0.15)."""
     def __init__(self, seg, T, ease=0.15):
         o = seg.geometry.orientation

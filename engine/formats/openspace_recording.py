@@ -141,16 +141,19 @@ def keyframes_from_track(track: CameraTrack, scene, follow_rotation: bool = Fals
                                                                 track.t_tdb_s[sel])
     rot = track.rotations
     scale = camera_scale(scene, anchors, offsets)
-    if follow_rotation:
+    stored = to_galactic(offsets)
+    q_file = (ICRF_TO_GALACTIC_ROTATION * rot).as_quat()
+    # `F` only relative to a node whose body frame domepilot has (the IAU models OpenSpace's
+    # SpiceRotation also uses): a spacecraft's attitude (the ISS's SPICE frame, Voyager's
+    # VG1_SC_BUS) is not known here, and a `-` line is exact for any node.
+    follow = np.array([follow_rotation and scene.has_rotation(a) for a in anchors], dtype=bool)
+    if follow.any():
         frame = _anchor_frames(scene, anchors, track.t_tdb_s)
-        stored = frame.inv().apply(offsets)
-        rot = frame.inv() * rot
-    else:
-        stored = to_galactic(offsets)
-        rot = ICRF_TO_GALACTIC_ROTATION * rot
-    q = np.atleast_2d(quat_wxyz(rot))
+        stored = np.where(follow[:, None], frame.inv().apply(offsets), stored)
+        q_file = np.where(follow[:, None], (frame.inv() * rot).as_quat(), q_file)
+    q = np.atleast_2d(quat_wxyz(Rotation.from_quat(q_file)))
     return [CameraKeyframe(float(track.t_s[i]), float(track.t_tdb_s[i]), stored[i], q[i], float(scale[i]),
-                           follow_rotation, anchors[i]) for i in range(len(track))]
+                           bool(follow[i]), anchors[i]) for i in range(len(track))]
 
 
 def _rate_text(rate: float) -> str:

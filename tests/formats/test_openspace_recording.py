@@ -318,3 +318,50 @@ def test_unknown_anchor_and_backwards_time(scene):
             f"camera 0.5 {scene.t_tdb_s} 1e7 0 0 1 0 0 0 1.0 - Earth\n")
     with pytest.raises(FormatError, match="x:3: camera entry goes back in time"):
         track_from_keyframes(parse_recording(text, "x"), scene, "x")
+
+
+def _hover(scene, anchor: str, offset_m) -> CameraTrack:
+    """Two samples 1 s apart, the camera at ``offset_m`` (ICRF axes) from ``anchor``, looking at it."""
+    from domepilot.engine.camera import look_at_rotation, quat_wxyz
+
+    t = np.array([0.0, 1.0])
+    tdb = scene.t_tdb_s + t
+    centre = scene.positions(anchor, tdb)
+    off = np.tile(np.asarray(offset_m, float), (2, 1))
+    rot = look_at_rotation(-off, np.tile([0.0, 0.0, 1.0], (2, 1)))
+    return CameraTrack(t, tdb, centre + off, np.atleast_2d(quat_wxyz(rot)), (anchor, anchor))
+
+
+def test_follow_rotation_is_written_only_where_the_body_frame_is_known(scene):
+    """`F` relative to Io (IAU_IO, as OpenSpace's SpiceRotation), `-` relative to the ISS, whose
+    SPICE attitude frame domepilot does not have; both read back to the same world positions."""
+    io = _hover(scene, "Io", [4e6, 1e6, 0.0])
+    iss = _hover(scene, "ISS", [30.0, 0.0, 10.0])
+    for track, flag in ((io, True), (iss, False)):
+        frames = parse_recording(format_recording(track, scene, follow_rotation=True))
+        assert [k.follow_rotation for k in frames] == [flag, flag]
+        back = track_from_keyframes(frames, scene)
+        err = np.linalg.norm(back.position_m - track.position_m, axis=1)
+        assert err.max() < 1e-9 * np.linalg.norm(track.anchor_offsets(scene), axis=1).max() + 1e-6
+        assert (back.rotations.inv() * track.rotations).magnitude().max() < 1e-9
+
+
+def test_an_f_line_relative_to_io_is_in_io_s_body_frame(scene):
+    """An `F` offset (r, 0, 0) is over 0 N 0 E of Io's IAU frame, the frame's x axis in ICRF."""
+    line = f"camera 0.0 {scene.t_tdb_s!r} 4000000.0 0.0 0.0 1.0 0.0 0.0 0.0 1.0 F Io"
+    back = track_from_keyframes(parse_recording("OpenSpace_record/playback03.00A\n" + line + "\n"), scene)
+    x_icrf = scene.body_rotation("Io", scene.t_tdb_s).apply([1.0, 0.0, 0.0])
+    np.testing.assert_allclose(back.offset_m[0] / 4e6, x_icrf, atol=1e-12)
+
+
+@pytest.mark.parametrize("moon, sidereal_period_d", [
+    # Sidereal orbital periods from NASA's planetary fact sheets (nssdc.gsfc.nasa.gov): each of
+    # these moons turns once per orbit, so its IAU prime meridian rate must match.
+    ("Io", 1.769138), ("Europa", 3.551181), ("Ganymede", 7.154553), ("Callisto", 16.689018),
+    ("Titan", 15.945421),
+])
+def test_moon_frames_turn_once_per_orbit(moon, sidereal_period_d):
+    from domepilot.engine.rotation_models import ROTATION_MODELS
+
+    model = ROTATION_MODELS[moon]
+    assert 360.0 / model.w1 == pytest.approx(sidereal_period_d, rel=2e-5)
