@@ -26,6 +26,10 @@ FloatArray = NDArray[np.float64]
 # The polynomials run on arrays (a speed profile) and on Python floats (one frame's worth).
 _X = TypeVar("_X", float, FloatArray)
 
+# The easing shapes a path can ask for ("Easing" in a path spec, ``easing`` in a profile):
+# domepilot's C2 shapes, or the thesis's (docs/path_engine.md, "Where the easing differs").
+EASINGS = ("domepilot", "thesis")
+
 # Peak of d/dx smootherstep(x) (at x = 1/2): the ramp's rate of change peaks at 15/8 of its mean.
 SMOOTHERSTEP_PEAK_SLOPE = 15.0 / 8.0
 
@@ -81,6 +85,14 @@ def cubic_ease_in_out_integral(x: FloatArray) -> FloatArray:
     """Integral of :func:`cubic_ease_in_out` from 0 to ``x`` (x in [0, 1]; 1/2 at 1)."""
     y = x - 1.0
     return np.where(x < 0.5, x * x * x * x, x - 0.5 + (y * y * y * y))
+
+
+def cubic_ease_in_out_integral_one(x: float) -> float:
+    """:func:`cubic_ease_in_out_integral` of one value in [0, 1] in Python floats."""
+    if x < 0.5:
+        return x * x * x * x
+    y = x - 1.0
+    return x - 0.5 + (y * y * y * y)
 
 
 def cubic_ease_in_out_derivative(x: FloatArray) -> FloatArray:

@@ -12,6 +12,7 @@ from dataclasses import dataclass, fields
 from pathlib import Path
 
 from domepilot import limits as _limits
+from domepilot.engine.easing import EASINGS
 from domepilot.engine.errors import ProfileError
 from domepilot.values import is_real
 
@@ -36,6 +37,7 @@ class Profile:
     clearance_radius_factor: float = 0.1        # paths keep this many radii above every surface
     solve_duration: bool = True                 # lengthen default durations to meet the limits
     roll_removal: bool = True
+    easing: str = "domepilot"                   # "thesis": the thesis curves ease as the thesis does
     omnidirectional: bool = False
     projection: str = "perspective"
     fov_deg: float = 60.0
@@ -120,6 +122,8 @@ def _parse(path: Path) -> Profile:
         if not folder.is_dir():
             raise ProfileError(f"{path}: key 'maps_dir': {values['maps_dir']!r} is not a folder ({folder})")
         values["maps_dir"] = str(folder)
+    if values.get("easing", "domepilot") not in EASINGS:
+        raise ProfileError(f"{path}: key 'easing': must be one of {', '.join(EASINGS)}, got {values['easing']!r}")
     if values.get("projection", "perspective") not in PROJECTIONS:
         raise ProfileError(f"{path}: key 'projection': must be one of {', '.join(PROJECTIONS)}")
     _check_projector(path, values)

@@ -175,6 +175,8 @@ def create_path(spec: Any, scene: Scene, start: Any = None, profile: Any = "moni
             scene = scene.at(stamp)
         current = _start_waypoint(scene, start)
 
+    easing = parsed.easing if parsed.easing is not None else prof.easing
+
     def duration_rule(length_m: float) -> float:
         return default_duration_s(length_m, prof.duration_scale_s, prof.speed_scale)
 
@@ -200,12 +202,12 @@ def create_path(spec: Any, scene: Scene, start: Any = None, profile: Any = "moni
             raise SpecError(f"{ins.where}.Waypoints: the {name} curve flies to one target only; "
                             f"use PathType 'Comfort' (the default) for several waypoints in one motion")
         ctx = CurveContext(current, end, scene.relevant, prof.roll_removal,
-                           prof.clearance_radius_factor, tuple(via))
+                           prof.clearance_radius_factor, tuple(via), easing=easing)
         geometry = build_clear(curve_type, name, ctx)
         controls = geometry.points.in_frame(0) + current.node_position_m
         bodies = nearby_bodies(scene, controls, current, end)
         seg = Segment(ins.index, name, label, current, end, geometry, ins.duration_s, ins.stop,
-                      duration_rule, bodies[:2], tuple(w.time_s for w in ins.waypoints))
+                      duration_rule, bodies[:2], tuple(w.time_s for w in ins.waypoints), easing)
         seg.bodies = bodies
         seg.size_min_diameter_deg = prof.size_change_min_diameter_deg
         if curve_type.solve_duration and ins.duration_s is None and prof.solve_duration:

@@ -49,11 +49,12 @@ _Phi = TypeVar("_Phi", np.float64, FloatArray)
 _SAME_ROLL_RAD = 1e-9
 
 
-def _held_weight_one(f: float, hold: float) -> float:
+def _held_weight_one(f: float, hold: float, linear: bool = False) -> float:
     """:func:`held_weight` of one fraction in Python floats (the same bits)."""
     if hold <= 0.0:
         return min(max(f, 0.0), 1.0)
-    return easing.smootherstep((f - hold) / (1.0 - 2.0 * hold))
+    x = (f - hold) / (1.0 - 2.0 * hold)
+    return min(max(x, 0.0), 1.0) if linear else easing.smootherstep(x)
 
 
 # Three-vector helpers on tuples of Python floats, the operations of engine.camera's dot, cross
@@ -77,12 +78,17 @@ def _vec3(v: npt.NDArray[np.float64] | Vec3 | list[float]) -> Vec3:
     return (float(v[0]), float(v[1]), float(v[2]))
 
 
-def held_weight(f: npt.ArrayLike, hold: float) -> FloatArray:
-    """Interpolation weight: 0 for f <= hold, 1 for f >= 1 - hold, smootherstep between."""
+def held_weight(f: npt.ArrayLike, hold: float, linear: bool = False) -> FloatArray:
+    """Interpolation weight: 0 for f <= hold, 1 for f >= 1 - hold, smootherstep between (or,
+    ``linear``, the thesis's plain slerp weight: the fraction between the holds)."""
     if hold <= 0.0:
         clipped: FloatArray = np.clip(np.asarray(f, dtype=np.float64), 0.0, 1.0)
         return clipped
-    return easing.smootherstep_array((np.asarray(f, dtype=float) - hold) / (1.0 - 2.0 * hold))
+    x = (np.asarray(f, dtype=float) - hold) / (1.0 - 2.0 * hold)
+    if linear:
+        plain: FloatArray = np.clip(x, 0.0, 1.0)
+        return plain
+    return easing.smootherstep_array(x)
 
 
 @dataclass(frozen=True, eq=False)
@@ -93,15 +99,17 @@ class ReferenceUp:
     end_up: np.ndarray
     constant: bool
     hold: float = 0.0
+    linear: bool = False          # the thesis's plain weight between the holds (held_weight)
 
     @classmethod
     def between(cls, r_start: Rotation, r_end: Rotation, hold: float = 0.0,
-                start_up: np.ndarray | None = None, end_up: np.ndarray | None = None) -> ReferenceUp:
+                start_up: np.ndarray | None = None, end_up: np.ndarray | None = None,
+                linear: bool = False) -> ReferenceUp:
         up0 = up_of(r_start) if start_up is None else normalize(np.asarray(start_up, float))
         up1 = up_of(r_end) if end_up is None else normalize(np.asarray(end_up, float))
         rerolled = look_at_rotation(forward_of(r_end), up0)
         constant = float((rerolled.inv() * r_end).magnitude()) < _SAME_ROLL_RAD
-        return cls(up0, up1, constant, hold)
+        return cls(up0, up1, constant, hold, linear)
 
     @cached_property
     def _start_up_3(self) -> Vec3:
@@ -123,7 +131,7 @@ class ReferenceUp:
         if np.linalg.norm(axis) < 1e-12:
             axis = any_perpendicular(self.start_up)
         axis = normalize(axis)
-        w = held_weight(f, self.hold)
+        w = held_weight(f, self.hold, self.linear)
         up: FloatArray = Rotation.from_rotvec(np.outer(w * angle, axis)).apply(self.start_up)
         return up
 
@@ -163,6 +171,7 @@ class SlerpOrientation(OrientationModel):
     roll_removal: bool = True
     start_up: np.ndarray | None = None     # roll-removal references (default: the rotations' ups)
     end_up: np.ndarray | None = None
+    linear: bool = False                   # the thesis's plain slerp between the holds (no easing)
 
     @cached_property
     def _slerp(self) -> Slerp:
@@ -170,19 +179,19 @@ class SlerpOrientation(OrientationModel):
 
     @cached_property
     def _reference(self) -> ReferenceUp:
-        return ReferenceUp.between(self.r_start, self.r_end, self.hold, self.start_up, self.end_up)
+        return ReferenceUp.between(self.r_start, self.r_end, self.hold, self.start_up, self.end_up, self.linear)
 
     def rotation(self, f: npt.ArrayLike, offsets_m: np.ndarray | None = None,
                  frame: np.ndarray | None = None) -> Rotation:
         f = np.atleast_1d(np.asarray(f, dtype=float))
-        rot = self._slerp(np.clip(held_weight(f, self.hold), 0.0, 1.0))
+        rot = self._slerp(np.clip(held_weight(f, self.hold, self.linear), 0.0, 1.0))
         if not self.roll_removal:
             return rot
         return look_at_rotation(forward_of(rot), self._reference.at(f))
 
     def rotation_one(self, f: float, offset_m: Vec3 | None = None, frame: int | None = None) -> Quat:
         f = float(f)
-        rot = self._slerp(np.array([min(max(_held_weight_one(f, self.hold), 0.0), 1.0)]))
+        rot = self._slerp(np.array([min(max(_held_weight_one(f, self.hold, self.linear), 0.0), 1.0)]))
         if not self.roll_removal:
             q = rot.as_quat()[0]
             return float(q[0]), float(q[1]), float(q[2]), float(q[3])
@@ -195,8 +204,8 @@ class AimOrientation(OrientationModel):
 
     ``aims`` holds, per frame (0 start node, 1 end node), the aim points (p+1, 3) as offsets from
     that frame's node; ``breaks`` (p+1,) are the distance fractions where the aim sits exactly on
-    each point; between two breaks the aim moves from one point to the next with smootherstep.
-    The up vector is the roll-removal reference, or (without roll removal) the up of the slerp
+    each point; between two breaks the aim moves from one point to the next with smootherstep
+    (``linear``: at a constant rate, the thesis's shape). The up vector is the roll-removal reference, or (without roll removal) the up of the slerp
     between the end rotations.
     """
 
@@ -207,13 +216,15 @@ class AimOrientation(OrientationModel):
     roll_removal: bool = True
     start_up: np.ndarray | None = None
     end_up: np.ndarray | None = None
+    linear: bool = False
 
     def aim_points(self, f: np.ndarray, frame: np.ndarray) -> np.ndarray:
         """Aim point (n, 3) relative to the node of ``frame``."""
         f = np.clip(np.atleast_1d(np.asarray(f, dtype=float)), 0.0, 1.0)
         b = self.breaks
         k = np.clip(np.searchsorted(b, f, side="right") - 1, 0, len(b) - 2)
-        w = easing.smootherstep_array((f - b[k]) / (b[k + 1] - b[k]))[:, None]
+        x = (f - b[k]) / (b[k + 1] - b[k])
+        w = (np.clip(x, 0.0, 1.0) if self.linear else easing.smootherstep_array(x))[:, None]
         a = np.where(frame[:, None] == 0, self.aims[0][k], self.aims[1][k])
         c = np.where(frame[:, None] == 0, self.aims[0][k + 1], self.aims[1][k + 1])
         out: FloatArray = a + w * (c - a)
@@ -246,7 +257,8 @@ class AimOrientation(OrientationModel):
         b, aims = self._tables
         fc = min(max(f, 0.0), 1.0)
         k = min(max(bisect_right(b, fc) - 1, 0), len(b) - 2)
-        w = easing.smootherstep((fc - b[k]) / (b[k + 1] - b[k]))
+        x = (fc - b[k]) / (b[k + 1] - b[k])
+        w = min(max(x, 0.0), 1.0) if self.linear else easing.smootherstep(x)
         pts = aims[0] if frame == 0 else aims[1]
         a, c = pts[k], pts[k + 1]
         fwd = (a[0] + w * (c[0] - a[0]) - float(offset_m[0]), a[1] + w * (c[1] - a[1]) - float(offset_m[1]),

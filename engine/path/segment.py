@@ -92,7 +92,7 @@ class Segment:
     def __init__(self, index: int, curve_name: str, target: str, start: Waypoint, end: Waypoint,
                  geometry: CurveGeometry, duration_s: float | None, stop: Stop,
                  default_duration: Callable[[float], float], bodies: tuple[np.ndarray, np.ndarray] | None = None,
-                 waypoint_times_s: tuple[float | None, ...] = ()) -> None:
+                 waypoint_times_s: tuple[float | None, ...] = (), easing: str = "domepilot") -> None:
         self.index = index
         self.curve = curve_name
         self.target = target
@@ -100,6 +100,10 @@ class Segment:
         self.end = end
         self.geometry = geometry
         self.stop = stop
+        # The speed's shape off the perceived-speed curves: the thesis's two cubic easings, or
+        # domepilot's smootherstep ramps with a cruise (docs/path_engine.md).
+        self.easing = easing
+        self.transfer = TransferFunction.thesis() if easing == "thesis" else TransferFunction()
         self.controls_start = geometry.to_controls(geometry.points.in_frame(START))
         self.controls_end = geometry.to_controls(geometry.points.in_frame(END))
         self.spline_start = BezierSpline(self.controls_start)
@@ -139,7 +143,7 @@ class Segment:
         self.duration_s = float(duration_s)
         self.speed: SpeedProfile | PerceivedSpeedProfile
         if self.perceived is None:
-            self.speed = SpeedProfile(self.length_m, self.duration_s)
+            self.speed = SpeedProfile(self.length_m, self.duration_s, self.transfer)
             return
         warp = None
         if len(self.waypoint_distances_m):

@@ -21,6 +21,7 @@ from typing import Any
 import numpy as np
 
 from domepilot import limits as _limits
+from domepilot.engine.easing import EASINGS
 from domepilot.engine.errors import NavigationStateError, SpecError
 from domepilot.engine.navstate import MAX_DISTANCE_M, NavigationState
 from domepilot.values import ValueProblem, is_real, is_vec3, real
@@ -29,7 +30,7 @@ INSTRUCTION_KEYS = ("TargetType", "Target", "Height", "Position", "NavigationSta
                     "PathType", "UseTargetUpDirection", "Stop", "Waypoints", "StartState")
 WAYPOINT_KEYS = ("TargetType", "Target", "Height", "Position", "NavigationState", "UseTargetUpDirection",
                  "Time")
-SPEC_KEYS = ("Instructions", "StopAtTargets", "StartState")
+SPEC_KEYS = ("Instructions", "StopAtTargets", "StartState", "Easing")
 STOP_KEYS = ("Duration", "Behavior")
 
 
@@ -111,6 +112,7 @@ class PathSpec:
     instructions: tuple[Instruction, ...]
     stop_at_targets: bool = False
     start_state: Any = None               # engine.navstate.NavigationState or None
+    easing: str | None = None             # "thesis" / "domepilot"; None: the profile's
 
 
 def _unknown_key(key: str, known: tuple[str, ...], where: str) -> SpecError:
@@ -337,8 +339,11 @@ def parse_spec(data: Any, source: str = "spec") -> PathSpec:
             raise SpecError(f"{source}: Instructions[0].StartState: contradicts the specification's "
                             "StartState; give one")
         start = _navigation_state(first["StartState"], f"{source}: Instructions[0].StartState")
+    easing = data.get("Easing")
+    if easing is not None and easing not in EASINGS:
+        raise SpecError(f"{source}: Easing: must be one of {', '.join(repr(e) for e in EASINGS)}, got {easing!r}")
     instructions = tuple(parse_instruction(item, i, source, stop_at) for i, item in enumerate(items))
-    return PathSpec(source, instructions, stop_at, start)
+    return PathSpec(source, instructions, stop_at, start, easing)
 
 
 def _looks_like_lua(text: str) -> bool:

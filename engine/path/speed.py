@@ -21,6 +21,10 @@ import numpy as np
 import numpy.typing as npt
 
 from domepilot.engine.easing import (
+    cubic_ease_in_out,
+    cubic_ease_in_out_derivative,
+    cubic_ease_in_out_integral,
+    cubic_ease_in_out_integral_one,
     smootherstep_poly,
     smootherstep_poly_derivative,
     smootherstep_poly_integral,
@@ -33,13 +37,38 @@ FloatArray = npt.NDArray[np.float64]
 
 @dataclass(frozen=True, eq=False)
 class TransferFunction:
-    """Ease-in / cruise / ease-out speed profile; ``ease`` in (0, 0.5] is the fraction per ramp."""
+    """Ease-in / cruise / ease-out speed profile; ``ease`` in (0, 0.5] is the fraction per ramp.
+
+    ``ramp``: ``"smootherstep"`` (C2, domepilot) or ``"cubic"``: the thesis's cubic ease-in /
+    ease-out (:func:`engine.easing.cubic_ease_in_out`); :meth:`thesis` is the thesis's speed,
+    accelerating over the first half of the time and decelerating over the second, no cruise.
+    """
 
     ease: float = DEFAULT_EASE
+    ramp: str = "smootherstep"
 
     def __post_init__(self) -> None:
         if not 0.0 < self.ease <= 0.5:
             raise ValueError(f"ease fraction must lie in (0, 0.5], got {self.ease}")
+        if self.ramp not in ("smootherstep", "cubic"):
+            raise ValueError(f"ramp must be 'smootherstep' or 'cubic', got {self.ramp!r}")
+
+    @classmethod
+    def thesis(cls) -> TransferFunction:
+        """The thesis's speed: two cubic easings meeting at the middle of the time (its peak)."""
+        return cls(0.5, "cubic")
+
+    def _ramp(self, x: FloatArray) -> FloatArray:
+        return cubic_ease_in_out(x) if self.ramp == "cubic" else smootherstep_poly(x)
+
+    def _ramp_slope(self, x: FloatArray) -> FloatArray:
+        return cubic_ease_in_out_derivative(x) if self.ramp == "cubic" else smootherstep_poly_derivative(x)
+
+    def _ramp_integral(self, x: FloatArray) -> FloatArray:
+        return cubic_ease_in_out_integral(x) if self.ramp == "cubic" else smootherstep_poly_integral(x)
+
+    def _ramp_integral_one(self, x: float) -> float:
+        return cubic_ease_in_out_integral_one(x) if self.ramp == "cubic" else smootherstep_poly_integral(x)
 
     @property
     def total(self) -> float:
@@ -53,8 +82,8 @@ class TransferFunction:
         out = np.ones_like(tau)
         lo = tau < a
         hi = tau > 1.0 - a
-        out[lo] = smootherstep_poly(tau[lo] / a)
-        out[hi] = smootherstep_poly((1.0 - tau[hi]) / a)
+        out[lo] = self._ramp(tau[lo] / a)
+        out[hi] = self._ramp((1.0 - tau[hi]) / a)
         return out
 
     def dg(self, tau: npt.ArrayLike) -> FloatArray:
@@ -64,8 +93,8 @@ class TransferFunction:
         out = np.zeros_like(tau)
         lo = tau < a
         hi = tau > 1.0 - a
-        out[lo] = smootherstep_poly_derivative(tau[lo] / a) / a
-        out[hi] = -smootherstep_poly_derivative((1.0 - tau[hi]) / a) / a
+        out[lo] = self._ramp_slope(tau[lo] / a) / a
+        out[hi] = -self._ramp_slope((1.0 - tau[hi]) / a) / a
         return out
 
     def _phases(self, tau: npt.ArrayLike) -> tuple[FloatArray, float, npt.NDArray[np.bool_],
@@ -81,10 +110,10 @@ class TransferFunction:
         """Integral of ``g`` from 0 to ``tau`` (closed form); ``G(1) == total`` exactly."""
         tau, a, lo, mid, hi = self._phases(tau)
         out = np.empty_like(tau)
-        out[lo] = a * smootherstep_poly_integral(tau[lo] / a)
+        out[lo] = a * self._ramp_integral(tau[lo] / a)
         out[mid] = 0.5 * a + (tau[mid] - a)
         # Written from the far end so that tau = 1 gives exactly ``total``.
-        out[hi] = self.total - a * smootherstep_poly_integral((1.0 - tau[hi]) / a)
+        out[hi] = self.total - a * self._ramp_integral((1.0 - tau[hi]) / a)
         return out
 
     def fraction(self, tau: npt.ArrayLike) -> FloatArray:
@@ -97,9 +126,9 @@ class TransferFunction:
         tau = min(max(float(tau), 0.0), 1.0)
         a = self.ease
         if tau < a:
-            g = a * smootherstep_poly_integral(tau / a)
+            g = a * self._ramp_integral_one(tau / a)
         elif tau > 1.0 - a:
-            g = self.total - a * smootherstep_poly_integral((1.0 - tau) / a)
+            g = self.total - a * self._ramp_integral_one((1.0 - tau) / a)
         else:
             g = 0.5 * a + (tau - a)
         return g / self.total
@@ -109,9 +138,9 @@ class TransferFunction:
         tau = min(max(float(tau), 0.0), 1.0)
         a = self.ease
         if tau < a:
-            r = self.total - a * smootherstep_poly_integral(tau / a)
+            r = self.total - a * self._ramp_integral_one(tau / a)
         elif tau > 1.0 - a:
-            r = a * smootherstep_poly_integral((1.0 - tau) / a)
+            r = a * self._ramp_integral_one((1.0 - tau) / a)
         else:
             r = (1.0 - 0.5 * a) - tau
         return r / self.total
@@ -121,9 +150,9 @@ class TransferFunction:
         near the end (a 1e22 m path still resolves the last metres)."""
         tau, a, lo, mid, hi = self._phases(tau)
         out = np.empty_like(tau)
-        out[lo] = self.total - a * smootherstep_poly_integral(tau[lo] / a)
+        out[lo] = self.total - a * self._ramp_integral(tau[lo] / a)
         out[mid] = (1.0 - 0.5 * a) - tau[mid]
-        out[hi] = a * smootherstep_poly_integral((1.0 - tau[hi]) / a)
+        out[hi] = a * self._ramp_integral((1.0 - tau[hi]) / a)
         return out / self.total
 
 

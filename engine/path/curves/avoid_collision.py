@@ -133,7 +133,7 @@ class AvoidCollision(Curve):
         return CurveGeometry(pts, chordal_catmull_rom,
                              SlerpOrientation(ctx.start.rotation, ctx.end.rotation, HOLD_FRACTION,
                                               ctx.roll_removal, ctx.start.roll_reference,
-                                              ctx.end.roll_reference),
+                                              ctx.end.roll_reference, linear=ctx.thesis_easing),
                              np.ones(len(pts), dtype=bool), repairs=tuple(repairs), clearance=clearance)
 
 
@@ -155,7 +155,8 @@ class AvoidCollisionWithLookAt(AvoidCollision):
                                    (END, view_e)], ctx.node_delta_m)
         orientation = AimOrientation((aims.in_frame(START), aims.in_frame(END)), PHASE_BREAKS,
                                      ctx.start.rotation, ctx.end.rotation, ctx.roll_removal,
-                                     ctx.start.roll_reference, ctx.end.roll_reference)
+                                     ctx.start.roll_reference, ctx.end.roll_reference,
+                                     linear=ctx.thesis_easing)
         return dataclasses.replace(geometry, orientation=orientation)
 
 

@@ -38,6 +38,7 @@ class CurveContext:
     clearance_factor: float = 0.1          # required clearance in radii (curves that prove it)
     waypoints: tuple[Waypoint, ...] = ()                  # intermediate Waypoints passed in one motion
     rise: bool = False                     # fallback: rise above the body at each end first
+    easing: str = "domepilot"              # "thesis": the thesis's easing shapes (thesis curves)
 
     @property
     def node_delta_m(self) -> np.ndarray:
@@ -50,6 +51,11 @@ class CurveContext:
         base = self.start.node_position_m if tag == START else self.end.node_position_m
         result: np.ndarray = base + offset_m
         return result
+
+    @property
+    def thesis_easing(self) -> bool:
+        """Whether the thesis curves ease as the thesis does (plain slerp and aim weights)."""
+        return self.easing == "thesis"
 
     def local(self, world_m: np.ndarray) -> tuple[int, np.ndarray]:
         """(tag, offset) for a world point: the frame of the nearer end node."""

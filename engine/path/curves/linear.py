@@ -24,5 +24,5 @@ class Linear(Curve):
         return CurveGeometry(pts, pieces_from_bezier_points,
                              SlerpOrientation(ctx.start.rotation, ctx.end.rotation, 0.0,
                                               ctx.roll_removal, ctx.start.roll_reference,
-                                              ctx.end.roll_reference),
+                                              ctx.end.roll_reference, linear=ctx.thesis_easing),
                              np.array([True, False, False, True]))

@@ -117,6 +117,7 @@ class ZoomOutOverview(Curve):
                                    (END, view_e)], delta)
         orientation = AimOrientation((aims.in_frame(START), aims.in_frame(END)), PHASE_BREAKS,
                                      ctx.start.rotation, ctx.end.rotation, ctx.roll_removal,
-                                     ctx.start.roll_reference, ctx.end.roll_reference)
+                                     ctx.start.roll_reference, ctx.end.roll_reference,
+                                     linear=ctx.thesis_easing)
         knots = np.array([True, False, False, True, False, False, True])
         return CurveGeometry(pts, pieces_from_bezier_points, orientation, knots)
