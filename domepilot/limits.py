@@ -57,6 +57,10 @@ CRON_HORIZON_DAYS = 366 * 4 + 1
 
 MAX_IMAGE_PX = 16384
 """Largest image side (--size, a display profile's size_px, width_px, height_px)."""
+MAX_STILL_FILE_BYTES = 64 * 1024 * 1024
+"""Largest still-image file a schedule names (a quiet-hours picture, PNG or JPEG)."""
+MAX_STILL_PIXELS = 64 * 1024 * 1024
+"""Most pixels of a decoded still image (a PNG that unpacks to gigabytes is refused)."""
 
 # -- processes, ports ----------------------------------------------------------------------------
 MIN_PORT = 1

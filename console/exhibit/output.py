@@ -18,12 +18,14 @@ from domepilot.console.errors import OutputError
 from domepilot.engine.camera import Pose
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class OutputFrame:
     """One frame for the output: ``pose`` (world ICRF, m) in ``scene`` at ``t_tdb_s`` (J2000 TDB
     s), ``fade`` (0 picture, 1 black), ``index`` (frames since the exhibit started) and the
     supervisor clock ``t_mono_s``. A black frame (``fade`` 1) may come without a scene and pose
-    (a dark dome before anything has played)."""
+    (a dark dome before anything has played); ``still`` (quiet hours with an image: the
+    schedule's decoded (H, W, 3) uint8 picture) is shown instead of black, fitted to the frame
+    (console.exhibit.quiet.fit_still)."""
 
     index: int
     t_mono_s: float
@@ -31,6 +33,7 @@ class OutputFrame:
     pose: Pose | None
     t_tdb_s: float
     fade: float
+    still: Any = None
 
     @property
     def black(self) -> bool:
@@ -81,6 +84,7 @@ class RenderOutput:
         #: handled, a closed window noticed); files and streams need only one black frame.
         self.every_frame = any(s.kind == "window" for s in specs)
         self.rendered = 0
+        self._fitted: tuple[Any, Any] | None = None     # (still, fitted to this frame)
 
     @property
     def renderer(self) -> Any:
@@ -89,12 +93,25 @@ class RenderOutput:
     def write(self, frame: OutputFrame) -> None:
         from domepilot.engine.render import FrameView
 
-        view = None if frame.black else FrameView.from_scene(frame.scene, frame.pose, frame.t_tdb_s,
-                                                             fade=frame.fade)
         if self.layer is None:
             raise OutputError("the exhibit output is closed")
+        if frame.still is not None:
+            self.layer.show(frame.index, self._fit(frame.still))
+            self.rendered += 1
+            return
+        view = None if frame.black else FrameView.from_scene(frame.scene, frame.pose, frame.t_tdb_s,
+                                                             fade=frame.fade)
         self.layer.show(frame.index, view)
         self.rendered += 1
+
+    def _fit(self, still: Any) -> Any:
+        """``still`` fitted to the layer's frame, computed once per image."""
+        if self._fitted is None or self._fitted[0] is not still:
+            from domepilot.console.exhibit.quiet import fit_still
+
+            assert self.layer is not None
+            self._fitted = (still, fit_still(still, self.layer.settings))
+        return self._fitted[1]
 
     def close(self) -> None:
         layer, self.layer = self.layer, None

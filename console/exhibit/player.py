@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Protocol
+from typing import Any, Protocol
 
 from domepilot.console.errors import ShowUnavailable  # noqa: F401  (the exhibit modules import it from here)
 from domepilot.console.exhibit.schedule import IdleBehaviour
@@ -62,8 +62,9 @@ class ShowPlayer(Protocol):
     def start_idle(self, idle: IdleBehaviour, now_s: float) -> None:
         """Run the between-shows behaviour (a looping show or a named behaviour)."""
 
-    def go_dark(self, now_s: float) -> None:
-        """Black dome: quiet hours."""
+    def go_dark(self, now_s: float, *, still: Any = None) -> None:
+        """Black dome: quiet hours. ``still``: the schedule's quiet-hours image ((H, W, 3)
+        uint8, console.exhibit.quiet) shown instead of black once the picture has faded out."""
 
     def command(self, kind: CommandKind, now_s: float) -> None:
         """An operator (or auto-GO) command for the show in progress."""

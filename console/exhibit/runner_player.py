@@ -12,7 +12,8 @@
   target (:mod:`console.exhibit.idle`) in the sky of the present moment; ``[idle] show`` plays
   a show in a loop, giving its GO-stops a GO after ``idle_go_s``.
 - ``go_dark`` (and a STOP): the picture fades to black over ``fade_s``, the camera still
-  moving, then everything is released. Starting a show or the idle fades in from black.
+  moving, then everything is released; with the schedule's quiet-hours ``still`` the output
+  then shows that image (fitted to the frame by the output) instead of black. Starting a show or the idle fades in from black.
 - ``tick``: advances whatever plays to the supervisor's clock and, with an output, offers a
   frame when one is due at the output's frame rate. Its status tells the controllers' state as
   ``domepilot play`` does (a stop that waits for GO is ``standby``), and ``passed`` lists every
@@ -97,6 +98,7 @@ class RunnerPlayer:
         self._fade = (1.0, 1.0, 0.0, 0.0)   # from, to, t0_s, length_s
         self._released = True               # sources dropped once dark
         self._runner_fade = 0.0             # the runner's own BLACKOUT fade
+        self._still: Any = None             # the quiet-hours image while dark, None = black
 
         self.output: FrameOutput | None = None
         self._output_restart_s: float | None = 0.0 if output_factory is not None else None
@@ -157,10 +159,11 @@ class RunnerPlayer:
             return
         self._fade_in(now_s)
 
-    def go_dark(self, now_s: float) -> None:
+    def go_dark(self, now_s: float, *, still: Any = None) -> None:
         self._check_open()
         self._now_s = now_s
         self._go_black(now_s)
+        self._still = still
 
     def command(self, kind: CommandKind, now_s: float) -> None:
         self._check_open()
@@ -338,11 +341,13 @@ class RunnerPlayer:
 
     def _fade_in(self, now_s: float) -> None:
         self._released = False
+        self._still = None
         self._fade = (1.0, 0.0, now_s, self.fade_s)   # a cut to black, then the new picture
         self._dark_frame_written = False
 
     def _go_black(self, now_s: float) -> None:
         self.mode = "dark"
+        self._still = None
         self._released = self.runner is None and self.idle_motion is None
         self._fade_to(1.0, now_s)
 
@@ -369,8 +374,10 @@ class RunnerPlayer:
                 return   # one black frame is enough; nothing to draw until the next picture
             self._dark_frame_written = True
         scene, pose, t = self._view if self._view is not None else (None, None, 0.0)
+        # Quiet hours with an image: once the picture has faded out, the still instead of black.
+        still = self._still if fade >= 1.0 and self.mode == "dark" else None
         try:
-            self.output.write(OutputFrame(next(self.frames), now_s, scene, pose, t, fade))
+            self.output.write(OutputFrame(next(self.frames), now_s, scene, pose, t, fade, still))
         except Exception as exc:  # noqa: BLE001 - any renderer failure: restart that part
             self._output_failed(exc, now_s)
             return

@@ -12,6 +12,7 @@
     [[quiet]]                          # nothing runs (the dome is dark); may span midnight
     from = "18:00"
     until = "09:30"
+    # image = "closed.png"             # optional: this still instead of black (PNG or JPEG)
 
     [[show]]
     name = "morning"                   # optional; defaults to show[INDEX]
@@ -42,6 +43,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from domepilot.console.errors import ShowFileError
 from domepilot.engine.formats.text import read_utf8
 from domepilot.limits import CRON_HORIZON_DAYS, MAX_EVERY_MIN, MAX_SCHEDULE_DELAY_S
@@ -52,7 +55,7 @@ DAY_NAMES: tuple[str, ...] = ("mon", "tue", "wed", "thu", "fri", "sat", "sun")
 _TOP_KEYS = {"timezone", "late_start_s", "auto_go_s", "idle", "quiet", "show", "operator"}
 _SHOW_KEYS = {"name", "show", "at", "days", "every_min", "from", "until", "cron"}
 _IDLE_KEYS = {"show", "behavior", "options"}
-_QUIET_KEYS = {"from", "until", "days"}
+_QUIET_KEYS = {"from", "until", "days", "image"}
 _OPERATOR_KEYS = {"show", "hand_back_after_s"}
 IDLE_TARGET_KEY = "target"       # [idle] options: the node the idle behaviour moves around
 DEFAULT_IDLE_TARGET = "Earth"
@@ -78,6 +81,15 @@ class TimeWindow:
         if t < self.end:
             return (local.weekday() - 1) % 7 in self.days
         return False
+
+
+@dataclass(frozen=True, eq=False)
+class QuietWindow(TimeWindow):
+    """A ``[[quiet]]`` window; ``image`` the still shown during it (``image_path``, decoded at
+    load: (H, W, 3) uint8, row 0 = top; console.exhibit.quiet), None for black."""
+
+    image_path: Path | None = None
+    image: np.ndarray | None = None
 
 
 @dataclass(frozen=True)
@@ -147,6 +159,14 @@ class Schedule:
     def is_quiet(self, local: dt.datetime) -> bool:
         """True when the naive local wall time lies inside quiet hours."""
         return any(w.contains(local) for w in self.quiet)
+
+    def quiet_image(self, local: dt.datetime) -> np.ndarray | None:
+        """The still of the first quiet window holding ``local`` (naive local time), or None
+        (black, or not quiet)."""
+        for w in self.quiet:
+            if w.contains(local):
+                return getattr(w, "image", None)
+        return None
 
 
 # -- loading --------------------------------------------------------------------------------
@@ -222,7 +242,17 @@ def parse_schedule(raw: dict[str, Any], path: Path) -> Schedule:
         if start == end:
             raise ShowFileError(f, "'from' and 'until' are equal: an empty window",
                                 key=f"{k}.until")
-        quiet.append(TimeWindow(start, end, _days(q.get("days"), f, f"{k}.days")))
+        image_path = image = None
+        if "image" in q:
+            from domepilot.console.exhibit.quiet import load_still
+
+            if not isinstance(q["image"], str) or not q["image"].strip():
+                raise ShowFileError(f, "expected the file name of a PNG or JPEG image, relative "
+                                       "to the schedule", key=f"{k}.image")
+            image_path = base / Path(q["image"])
+            image = load_still(image_path, f, f"{k}.image")
+        quiet.append(QuietWindow(start, end, _days(q.get("days"), f, f"{k}.days"),
+                                 image_path=image_path, image=image))
 
     op = raw.get("operator", {})
     if not isinstance(op, dict):

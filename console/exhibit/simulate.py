@@ -11,6 +11,7 @@ from __future__ import annotations
 import threading
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 from domepilot.console.exhibit.player import PlayerStatus
 from domepilot.console.exhibit.schedule import IdleBehaviour
@@ -72,11 +73,11 @@ class SimulatedPlayer:
         self._activity = "idle"
         self.log.append((now_s, "idle", idle.label))
 
-    def go_dark(self, now_s: float) -> None:
+    def go_dark(self, now_s: float, *, still: Any = None) -> None:
         self._maybe_fail("go_dark")
         self._show = None
         self._activity = "dark"
-        self.log.append((now_s, "dark", ""))
+        self.log.append((now_s, "dark", "" if still is None else "still"))
 
     def command(self, kind: CommandKind, now_s: float) -> None:
         self._maybe_fail("command")

@@ -435,7 +435,8 @@ class Supervisor:
         want = "dark" if self.schedule.is_quiet(local) else "idle"
         if want != self.activity:
             if want == "dark":
-                ok = self._player_call(lambda p: p.go_dark(now_s), now_s)
+                still = self.schedule.quiet_image(local)    # None: black
+                ok = self._player_call(lambda p: p.go_dark(now_s, still=still), now_s)
             else:
                 ok = self._player_call(lambda p: p.start_idle(self.schedule.idle, now_s), now_s)
             if ok:

@@ -74,6 +74,8 @@ class OutputLayer:
         self._renderer: Any = None
         self._renderer_ctx: Any = None       # the window's context it lives in, None = headless
         self._drawn: Any = None              # what draw() left for present(): fbo, None = black
+        self._drawn_ctx: Any = None          # the context that fbo lives in
+        self._still: Any = None              # output.still.StillTexture, for still pictures
         self._index = 0
         self._image: np.ndarray | None = None
         self._have_image = False
@@ -160,6 +162,8 @@ class OutputLayer:
             if self._renderer_ctx is not None:
                 # Its GL objects died with the window's context: drop them, never touch them.
                 self._abandon_renderer()
+            if self._still is not None:
+                self._still.forget()
         self._log("lost", slot.spec, reason=str(exc), retry_in_s=round(slot.delay_s, 3))
         try:
             if part is not None:
@@ -224,8 +228,9 @@ class OutputLayer:
     # -- frames ---------------------------------------------------------------------------------
 
     def draw(self, index: int, view: Any) -> None:
-        """Draw frame ``index`` (an engine.render.FrameView; None = black) for the outputs,
-        without showing it yet (``present`` does). Reopens outputs whose backoff has passed."""
+        """Draw frame ``index`` (an engine.render.FrameView; None = black; or a still picture,
+        an (H, W, 3) uint8 array of the frame's size) for the outputs, without showing it yet
+        (``present`` does). Reopens outputs whose backoff has passed."""
         self._retry()
         window = self.window
         if window is not None:
@@ -235,8 +240,11 @@ class OutputLayer:
             except OutputError as exc:
                 self._fault(slot, exc)
         self._index = index
-        self._drawn = None
+        self._drawn = self._drawn_ctx = None
         self._have_image = False
+        if isinstance(view, np.ndarray):
+            self._draw_still(view)
+            return
         if view is None or getattr(view, "fade", 0.0) >= 1.0:
             return                                    # black: nothing to draw
         renderer = self._renderer_for_now()
@@ -244,6 +252,7 @@ class OutputLayer:
             return
         try:
             self._drawn = renderer.draw(view)
+            self._drawn_ctx = self._renderer_ctx
         except Exception as exc:  # noqa: BLE001 - a GL failure is a fault of the output, not the show
             if self.strict:
                 raise
@@ -260,6 +269,30 @@ class OutputLayer:
             renderer.read(self._image)
             self._have_image = True
 
+    def _draw_still(self, image: np.ndarray) -> None:
+        """A still picture: into a texture in the window's context, and as the frame of the
+        file and stream outputs."""
+        w, h = self.image_px
+        if image.shape != (h, w, 3):
+            raise OutputError(f"a still picture must be {w} x {h} px (RGB), got {image.shape}")
+        window = self.window
+        if window is not None:
+            from domepilot.console.output.still import StillTexture
+
+            self._still = self._still or StillTexture()
+            try:
+                self._drawn = self._still.fbo_for(window.ctx, image)
+                self._drawn_ctx = window.ctx
+            except Exception as exc:  # noqa: BLE001 - a GL failure is the window's fault
+                if self.strict:
+                    raise
+                self._fault(self._slot_of(window), OutputError(f"drawing the still failed: {exc}"))
+        if any(s.part is not None for s in self._slots if s.spec.kind != "window"):
+            if self._image is None:
+                self._image = np.empty((h, w, 3), np.uint8)
+            self._image[...] = image
+            self._have_image = True
+
     def _release_failed_headless(self, exc: BaseException) -> None:
         self._abandon_renderer()
         if self.events is not None:
@@ -273,7 +306,7 @@ class OutputLayer:
                 continue
             try:
                 if slot.spec.kind == "window":
-                    fbo = self._drawn if self._renderer_ctx is slot.part.ctx else None
+                    fbo = self._drawn if self._drawn_ctx is slot.part.ctx else None
                     slot.part.present(fbo, self.image_px)
                 else:
                     slot.part.write(self._index, self._frame_image())
@@ -337,6 +370,8 @@ class OutputLayer:
                 except Exception as exc:  # noqa: BLE001 - close the others first
                     errors.append(f"{slot.spec.label}: {exc}")
         self._release_renderer()
+        if self._still is not None:
+            self._still.release()
         for slot in self._slots:
             if slot.part is not None:
                 part, slot.part = slot.part, None

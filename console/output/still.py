@@ -70,3 +70,42 @@ def show_still(spec: OutputSpec, image: np.ndarray, *, title: str = "domepilot",
         except Exception:  # noqa: BLE001 - the context may be gone with the window
             pass
         window.close()
+
+
+class StillTexture:
+    """A still picture as a framebuffer in one GL context, for :class:`OutputLayer` (quiet
+    hours' image): rewritten only when another picture comes. ``forget()`` drops it without
+    touching GL (its context died with a window); ``release()`` frees it in its context."""
+
+    def __init__(self) -> None:
+        self.ctx: Any = None
+        self._texture: Any = None
+        self._fbo: Any = None
+        self._image: np.ndarray | None = None
+
+    def fbo_for(self, ctx: Any, image: np.ndarray) -> Any:
+        """The framebuffer holding ``image`` ((H, W, 3) uint8, row 0 = top) in ``ctx``."""
+        height, width = image.shape[:2]
+        with ctx:
+            if self.ctx is not ctx or self._texture is None or self._texture.size != (width, height):
+                self.release()
+                self._texture = ctx.texture((width, height), 3, alignment=1)
+                self._fbo = ctx.framebuffer(color_attachments=[self._texture])
+                self.ctx, self._image = ctx, None
+            if self._image is not image:
+                self._texture.write(np.ascontiguousarray(image, np.uint8).tobytes())
+                self._image = image
+        return self._fbo
+
+    def forget(self) -> None:
+        self.ctx = self._texture = self._fbo = self._image = None
+
+    def release(self) -> None:
+        if self.ctx is not None and self._fbo is not None:
+            try:
+                with self.ctx:
+                    self._fbo.release()
+                    self._texture.release()
+            except Exception:  # noqa: BLE001 - the context may be gone with the window
+                pass
+        self.forget()
