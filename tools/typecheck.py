@@ -1,11 +1,11 @@
-"""Type-check the installed namespace with mypy: devices strict and clean, engine strict, console basic.
+"""Type-check the installed namespace with mypy: devices strict and clean, engine strict, console clean.
 
 mypy names modules after folders, and the checkout's folders (engine/, console/, ...) install as
 ``domepilot.engine`` etc.; so the check runs on a temporary tree of links that has the installed
 layout. ``devices`` must be clean under ``--strict``. ``engine`` is checked with ``--strict``: the
 parts named in ``engine_clean`` of tools/mypy-baseline.toml must have no errors, the rest is held to
-the ``engine`` count there. ``console`` is checked with mypy's defaults against its count. More
-errors than a count fail, fewer ask for the count to be lowered (the counts only go down).
+the ``engine`` count there. ``console`` must be clean under mypy's defaults. More errors than a
+count fail, fewer ask for the count to be lowered (the counts only go down).
 
 Run: ``./dev typecheck`` (or ``.venv/bin/python tools/typecheck.py``).
 """
@@ -66,11 +66,12 @@ def main() -> int:
     status = 0
     with tempfile.TemporaryDirectory() as tmp:
         cwd = _tree(Path(tmp))
-        strict_errors = _mypy(cwd, "devices", strict=True)
-        print(f"mypy --strict domepilot.devices: {len(strict_errors)} errors (must be 0)")
-        if strict_errors:
-            print("\n".join(strict_errors))
-            status = 1
+        for package, strict in (("devices", True), ("console", False)):
+            errors = _mypy(cwd, package, strict=strict)
+            print(f"mypy{' --strict' if strict else ''} domepilot.{package}: {len(errors)} errors (must be 0)")
+            if errors:
+                print("\n".join(errors))
+                status = 1
         clean = [str(part) for part in baseline.get("engine_clean", [])]
         engine = _mypy(cwd, "engine", strict=True)
         in_clean = [line for line in engine if _in_clean_part(line, clean)]
@@ -80,7 +81,6 @@ def main() -> int:
             status = 1
         rest = [line for line in engine if not _in_clean_part(line, clean)]
         status |= _against("--strict domepilot.engine (the rest)", rest, int(baseline["engine"]))
-        status |= _against("domepilot.console", _mypy(cwd, "console", strict=False), int(baseline["console"]))
     return status
 
 

@@ -7,20 +7,17 @@ import math
 import sys
 from typing import Any
 
+import numpy as np
+
 from domepilot import limits as _limits
 
 
 def _clean(value: Any) -> Any:
     """JSON-safe copy: numpy scalars/arrays to Python, non-finite floats to None."""
-    try:
-        import numpy as np
-    except ImportError:  # pragma: no cover
-        np = None
-    if np is not None:
-        if isinstance(value, np.ndarray):
-            return [_clean(v) for v in value.tolist()]
-        if isinstance(value, np.generic):
-            value = value.item()
+    if isinstance(value, np.ndarray):
+        return [_clean(v) for v in value.tolist()]
+    if isinstance(value, np.generic):
+        value = value.item()
     if isinstance(value, float):
         return value if math.isfinite(value) else None
     if isinstance(value, dict):
@@ -111,7 +108,7 @@ def check_time_option(value: str | None, option: str = "--at") -> None:
         raise ConsoleError(f"{option} {value}: {problem}")
 
 
-def load_profile_option(name: str | None, default: str | None = None, option: str = "--profile"):
+def load_profile_option(name: str | None, default: str = "monitor", option: str = "--profile"):
     """The display profile ``name`` (a shipped name or a .toml file), else ``default`` (the show's,
     already checked by the show parser); an unknown or broken ``name`` is an error naming ``option``."""
     from domepilot.console.errors import ConsoleError

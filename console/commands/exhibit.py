@@ -129,13 +129,14 @@ def run(args: argparse.Namespace) -> int:
     verify_show_files(schedule)
     cache = _preflight(schedule, args.profile)
 
-    from domepilot.console.exhibit.clock import RealClock, VirtualClock
+    from domepilot.console.exhibit.clock import Clock, RealClock, VirtualClock
     from domepilot.console.exhibit.controls import check_urls
     from domepilot.console.exhibit.logs import setup_logging
 
     check_urls(args.controller)
     tz = schedule.timezone
     until = _parse_time(args.until, tz, "--until") if args.until else None
+    clock: Clock
     if args.clock == "virtual":
         start = _parse_time(args.start, tz, "--start") if args.start else \
             dt.datetime.now(dt.UTC)

@@ -73,7 +73,7 @@ def _entry_wall_times(entry: ShowEntry, first_day: dt.date,
                       last_day: dt.date) -> Iterator[dt.datetime]:
     """Naive local wall times of ``entry`` on the local days first_day..last_day."""
     if entry.cron is not None:
-        from croniter import croniter
+        from croniter import croniter  # type: ignore[import-untyped]  # croniter ships no type hints
 
         start = dt.datetime.combine(first_day, dt.time()) - dt.timedelta(seconds=1)
         stop = dt.datetime.combine(last_day + dt.timedelta(days=1), dt.time())

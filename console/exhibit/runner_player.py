@@ -224,6 +224,7 @@ class RunnerPlayer:
             self._tick_idle_show(now_s)
             return PlayerStatus("idle", "idle")
         if self.mode == "idle":
+            assert self.idle_motion is not None and self._view is not None   # set with the mode
             pose, t = self.idle_motion.step(dt_s)
             self._view = (self._view[0], pose, t)
             return PlayerStatus("idle", "idle")
@@ -232,7 +233,7 @@ class RunnerPlayer:
             if self.runner is not None:
                 frame = self.runner.tick(now_s)
                 self._view = (self.runner.scene, frame.pose, frame.t_tdb_s)
-            elif self.idle_motion is not None:
+            elif self.idle_motion is not None and self._view is not None:
                 pose, t = self.idle_motion.step(dt_s)
                 self._view = (self._view[0], pose, t)
             if self.mode == "dark" and self._fade_level(now_s) >= 1.0:
@@ -355,7 +356,7 @@ class RunnerPlayer:
 
     def _output_frame(self, now_s: float) -> None:
         if self.output is None:
-            if self._output_restart_s is None or now_s < self._output_restart_s:
+            if self.output_factory is None or self._output_restart_s is None or now_s < self._output_restart_s:
                 return
             try:
                 self.output = self.output_factory()

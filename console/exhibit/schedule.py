@@ -291,7 +291,7 @@ def _parse_entry(s: Any, i: int, f: str, base: Path) -> ShowEntry:
             if extra in s:
                 raise ShowFileError(f, f"'{extra}' belongs to 'every_min'", key=f"{k}.{extra}")
         cron = s["cron"]
-        from croniter import croniter
+        from croniter import croniter  # type: ignore[import-untyped]  # croniter ships no type hints
 
         if not isinstance(cron, str) or not croniter.is_valid(cron) or len(cron.split()) != 5:
             raise ShowFileError(f, f"not a valid 5-field cron expression: {cron!r} (minute "
@@ -325,7 +325,7 @@ def _parse_entry(s: Any, i: int, f: str, base: Path) -> ShowEntry:
 def _check_cron_fires(cron: str, f: str, key: str) -> None:
     """A cron expression that never fires (``0 10 30 2 *``: 30 February) is refused: the exhibit
     would wait for it for ever."""
-    from croniter import croniter
+    from croniter import croniter  # type: ignore[import-untyped]  # croniter ships no type hints
 
     start = dt.datetime.now().replace(second=0, microsecond=0)
     try:

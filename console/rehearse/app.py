@@ -19,7 +19,10 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from domepilot.console.commands._common import _clean
 from domepilot.console.errors import ConsoleError
+from domepilot.console.operator.escape import EscapeGuard
+from domepilot.console.output import OutputLayer
 from domepilot.console.output.layer import frame_view
 from domepilot.console.playback import FramePacer, LampState
 from domepilot.console.rehearse.clock import ShowClock
@@ -36,9 +39,14 @@ from domepilot.console.rehearse.panel import PanelLine, panel_lines
 from domepilot.console.rehearse.script import ScriptStep
 from domepilot.console.rehearse.status import RehearsalStatus
 from domepilot.console.rehearse.window import RehearsalWindow, rehearsal_layout, rehearsal_spec
+from domepilot.console.runner import EventLog, ShowRunner
 from domepilot.console.runner.clock import VirtualClock
 from domepilot.console.runner.events import write_notice
+from domepilot.devices import CommandStream, open_controller
+from domepilot.devices.backends.virtual import VirtualController
 from domepilot.devices.commands import CommandKind
+from domepilot.engine.formats.atomic import write_text_atomic
+from domepilot.engine.render import output_settings
 
 BOX_URL = "virtual://rehearse"
 #: Field of view of the monitor view when the profile is a dome profile (horizontal, deg).
@@ -76,8 +84,6 @@ def render_settings(profile, view: str, size_px: int):
     """The renderer's settings for the window's view (engine.render.RenderSettings): the
     profile's own output (``output_settings``, as ``play`` and ``render`` draw it) in the view's
     projection, ``size_px`` the dome's diameter or the monitor view's width."""
-    from domepilot.engine.render import output_settings
-
     if view == "dome":
         return output_settings(profile, size_px=size_px, projection="fisheye")
     extra = {} if profile.projection == "perspective" else {"fov_deg": MONITOR_FOV_DEG}
@@ -89,14 +95,16 @@ def _say(text: str) -> None:
 
 
 def _write_json_atomic(path: Path, document: dict[str, Any]) -> None:
-    from domepilot.console.commands._common import _clean
-    from domepilot.engine.formats.atomic import write_text_atomic
-
     write_text_atomic(path, json.dumps(_clean(document), indent=2) + "\n")
 
 
 class Rehearsal:
     """One rehearsal session: owns the stream, the runner and the output layer (its window)."""
+
+    # Set by run() for the session under way.
+    runner: ShowRunner
+    box: VirtualController
+    _lamps: LampState
 
     def __init__(self, show, scene, profile, options: RehearsalOptions, plans=None) -> None:
         self.show, self.scene, self.profile, self.options = show, scene, profile, options
@@ -105,8 +113,7 @@ class Rehearsal:
             raise ConsoleError(f"--cue {options.cue}: the show has cues 1 to {len(show.cues)}")
         self.settings = render_settings(profile, options.view, options.size_px)
         self.view_px = tuple(self.settings.output_size)
-        _, self.view_rect, self.panel_rect = rehearsal_layout(self.view_px)
-        self.window_px = rehearsal_spec(self.view_px).window_px
+        self.window_px, self.view_rect, self.panel_rect = rehearsal_layout(self.view_px)
         # The real clock of the session: the monotonic clock, or a virtual one (--fast).
         self.real = VirtualClock(time.monotonic()) if options.fast else time.monotonic
         self.clock = ShowClock(options.speed, source=self.real)
@@ -115,20 +122,15 @@ class Rehearsal:
         self.real_s = 0.0
         self.quit = False
         self._nav_refused = False
-        self._lamps: LampState | None = None
 
     def run(self) -> int:
-        from domepilot.console.operator.escape import EscapeGuard
-        from domepilot.console.output import OutputLayer
-        from domepilot.console.runner import EventLog, ShowRunner
-        from domepilot.devices import CommandStream, open_controller
-
         opts = self.options
         events = EventLog(opts.events_path)
         stream = layer = None
-        self.runner = None
+        runner: ShowRunner | None = None
         try:
             box = open_controller(BOX_URL, rehearsal_mapping())
+            assert isinstance(box, VirtualController)   # what virtual:// opens
             stream = CommandStream([box], go_lockout_s=self.show.go_lockout_s)
             for url in opts.controllers:
                 stream.add(url)
@@ -140,10 +142,10 @@ class Rehearsal:
             self._lamps = LampState(stream)
             # The stream applies the GO lockout to every press; the runner's own would also
             # refuse the GO/SKIP replay of a cue jump.
-            self.runner = ShowRunner(self.show, self.scene, self.profile, clock=self.clock,
-                                     events=events, go_lockout_s=0.0, plans=self.plans,
-                                     plan_ahead=True)
-            self.status = RehearsalStatus(self.runner)
+            self.runner = runner = ShowRunner(self.show, self.scene, self.profile, clock=self.clock,
+                                              events=events, go_lockout_s=0.0, plans=self.plans,
+                                              plan_ahead=True)
+            self.status = RehearsalStatus(runner)
             view_px = self.view_px
 
             def window_factory(spec, *, title: str, vsync: bool) -> RehearsalWindow:
@@ -160,7 +162,7 @@ class Rehearsal:
                  f"{opts.view} view {w}x{h}, time {self.clock.speed:g}x"
                  f"{' (virtual clock)' if opts.fast else ''}, renderer {layer.gl_renderer}")
             if opts.cue is not None:
-                jump_to_cue(self.runner, opts.cue - 1)
+                jump_to_cue(runner, opts.cue - 1)
                 self.status.last_message = f"jump: cue {opts.cue} {self.show.cues[opts.cue - 1].name}"
             frame = self._loop()
             if opts.screenshot is not None:
@@ -169,8 +171,8 @@ class Rehearsal:
             self._write_status(final=True)
             return 0
         finally:
-            if self.runner is not None:
-                self.runner.close()
+            if runner is not None:
+                runner.close()
             if stream is not None:
                 stream.close()
             if layer is not None:

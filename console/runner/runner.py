@@ -82,6 +82,13 @@ class ShowRunner:
     """
 
     # Set in _init_show_state (declared here so that the properties above it know their types).
+    state: State
+    cue_index: int
+    pose: Pose
+    t_tdb_s: float
+    _behavior: Behavior | None
+    _flight: _Flight | None
+    _pending: tuple[int, str] | None
     _stop_timed: bool
     _stop_elapsed_s: float
 
@@ -186,6 +193,7 @@ class ShowRunner:
                 input_name: str | None = None, t_mono_s: float | None = None) -> Outcome:
         """Apply an operator command now. Never raises for a command that does not apply:
         the outcome says why and the event log has it."""
+        t_cmd: float | None
         if isinstance(command, Command):
             kind, source, input_name, t_cmd = command.kind, command.source, command.input, command.t_mono_s
         else:
@@ -205,10 +213,10 @@ class ShowRunner:
             self.events.write("ignored", now, reason=reason, **fields)
             return Outcome(False, self.state, reason)
         self.events.write("command", now, action=action.value, **fields)
-        reason = self._handlers[action]()
-        if reason:
-            self.events.write("ignored", now, reason=reason, **fields)
-            return Outcome(False, self.state, reason, action)
+        refused = self._handlers[action]()
+        if refused:
+            self.events.write("ignored", now, reason=refused, **fields)
+            return Outcome(False, self.state, refused, action)
         return Outcome(True, self.state, "", action)
 
     def navigate(self, pose: Pose, *, source: str = "api") -> bool:
@@ -296,10 +304,10 @@ class ShowRunner:
         self.state = State.STANDBY
         self.cue_index = 0
         self._before_blackout: State | None = None
-        self.pose: Pose = self.start_pose
+        self.pose = self.start_pose
         self.t_tdb_s = self.start_t_tdb_s
-        self._flight: _Flight | None = None
-        self._pending: tuple[int, str] | None = None
+        self._flight = None
+        self._pending = None
         self._paused = False
         self._stop_timed = False
         self._stop_elapsed_s = 0.0
@@ -369,7 +377,7 @@ class ShowRunner:
 
     def _skip(self) -> str | None:
         if self._pending is not None:
-            self._begin_flight()
+            self._begin_flight(self._pending)
         if self._flight is None:
             return "no flight to skip"
         tr = self._flight.traversal
@@ -459,8 +467,9 @@ class ShowRunner:
         if self._plans is not None and self._plans.find(index, cue, self.show.curve, self.profile,
                                                         pose, scene) is not None:
             return
-        if not self._ahead.has(index, pose, scene.t_tdb_s):
-            self._ahead.submit(index, cue, scene, pose, self.profile, self.show.curve)
+        ahead = self._ahead
+        if ahead is not None and not ahead.has(index, pose, scene.t_tdb_s):
+            ahead.submit(index, cue, scene, pose, self.profile, self.show.curve)
 
     def _try_begin_flight(self) -> None:
         if self._pending is None:
@@ -470,10 +479,10 @@ class ShowRunner:
         if self._flight is not None and not self._flight.traversal.done \
                 and self._flight.traversal.speed_factor > 0.0:
             return
-        self._begin_flight()
+        self._begin_flight(self._pending)
 
-    def _begin_flight(self) -> None:
-        cue_index, kind = self._pending
+    def _begin_flight(self, pending: tuple[int, str]) -> None:
+        cue_index, kind = pending
         self._pending = None
         scene = self._scene_at(self.t_tdb_s)
         cue = self.show.cues[cue_index]
@@ -543,6 +552,8 @@ class ShowRunner:
 
     def _arrive(self) -> None:
         flight, self._flight = self._flight, None
+        if flight is None:
+            return
         self._paused = False
         cue = self.show.cues[flight.cue]
         self.events.write("arrived", self._now_s, kind=flight.kind, **self._where())
@@ -619,5 +630,5 @@ class ShowRunner:
             return
         a, b, elapsed, length = self._fade_ramp
         elapsed = min(elapsed + dt_s, length)
-        self.fade = a + (b - a) * float(smootherstep(elapsed / length))
+        self.fade = a + (b - a) * smootherstep(elapsed / length)
         self._fade_ramp = None if elapsed >= length else (a, b, elapsed, length)
