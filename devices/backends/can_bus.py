@@ -16,6 +16,8 @@ that repeat their button state cyclically). ``[can] heartbeat_id`` / ``heartbeat
 report "controller lost" when the panel's heartbeat stops, and "reopened" when it resumes.
 ``[can] state_id`` sends ``[state code, cue]`` frames for the panel's lamps. Error frames and
 malformed frames are counted (``error_frames``, ``bad_frames``), never turned into commands.
+An slcan adapter is read through :mod:`.can_slcan`, which passes python-can only whole,
+well-formed lines (a frame whose length digit does not match its data is dropped there).
 """
 
 from __future__ import annotations
@@ -23,6 +25,7 @@ from __future__ import annotations
 import time
 from typing import Any
 
+from domepilot.devices.backends import can_slcan
 from domepilot.devices.controller import Clock, Controller, InputEvent
 from domepilot.devices.errors import BackendUnavailableError, ControllerURLError, DeviceLostError, DeviceNotFoundError
 from domepilot.devices.mapping import Mapping, can_input_name
@@ -40,19 +43,9 @@ _OPTIONS = {"bitrate": "bus bit rate, bit/s", "tty_baudrate": "slcan serial spee
 
 
 def slcan_length_problem(line: str) -> str | None:
-    """What is wrong with the length of a classic slcan data frame (``t``/``T``: id, a length
-    digit, twice that many hex digits, optionally a 4-digit time stamp, then CR), or None."""
-    text = line.rstrip("\r\x07")
-    if not text or text[0] not in "tT":
-        return None
-    head = 4 if text[0] == "t" else 9
-    if len(text) <= head or not text[head].isdigit():
-        return "no length digit"
-    dlc = int(text[head])
-    data = len(text) - head - 1
-    if dlc > 8 or data not in (2 * dlc, 2 * dlc + 4):
-        return f"length {dlc} does not match its {data} data digits"
-    return None
+    """What is wrong with one slcan line (its CR or BEL included or not), or None: a frame's ID,
+    length digit and data digits must agree (:func:`.can_slcan.slcan_line_problem`)."""
+    return can_slcan.slcan_line_problem(line.rstrip("\r\x07"))
 
 
 class CANController(Controller):
@@ -83,6 +76,7 @@ class CANController(Controller):
         self._heartbeat_s = 0.0
         self._heartbeat_lost = False
         self._table: dict[int, list[tuple[bytes, str]]] | None = None
+        self._slcan_token: str | None = None
         super().__init__(url, mapping, clock=clock)
 
     @property
@@ -90,8 +84,14 @@ class CANController(Controller):
         return self.mapping.can.state_id is not None
 
     def _open_internal(self) -> None:
+        kwargs = dict(self.kwargs)
+        if self.interface == "slcan" and can_slcan.register_handler():
+            # python-can opens its channel with pyserial's serial_for_url: the adapter's lines
+            # are checked on their way in (without pyserial python-can's slcan does not open)
+            kwargs["channel"], self._slcan_token = can_slcan.checked_channel(
+                self.channel, lambda message: self._problem("bad_frames", message))
         try:
-            self._bus = can.Bus(**self.kwargs)
+            self._bus = can.Bus(**kwargs)
         except can.CanInterfaceNotImplementedError as exc:
             raise BackendUnavailableError(
                 f"{self.url}: python-can interface {self.interface!r} is not usable here: {exc} "
@@ -101,35 +101,25 @@ class CANController(Controller):
         except (can.CanError, OSError) as exc:
             raise DeviceNotFoundError(f"{self.url}: cannot open CAN {self.interface} "
                                       f"{self.channel}: {exc}") from None
-        if self.interface == "slcan":
-            self._check_slcan_lengths(self._bus)
+        finally:
+            if self._bus is None:
+                self._release_slcan()
         self._heartbeat_s = self.clock()
         self._heartbeat_lost = False
         self._edge_state.clear()
 
-    def _check_slcan_lengths(self, bus: can.BusABC) -> None:
-        """Drop slcan frames whose length digit does not match their data: python-can's slcan
-        reader takes as many data bytes as the digit says and ignores the rest (or keeps fewer),
-        so a frame cut or run together on the line would still become a command."""
-        read = getattr(bus, "_read", None)
-        if read is None:   # another python-can layout: nothing to check
-            return
-
-        def checked(timeout: float | None) -> str | None:
-            line = read(timeout)
-            if not isinstance(line, str):
-                return None
-            if line and slcan_length_problem(line):
-                self._problem("bad_frames", f"slcan frame {line.strip()!r}: {slcan_length_problem(line)}")
-                return None
-            return line
-
-        bus._read = checked  # type: ignore[attr-defined]
+    def _release_slcan(self) -> None:
+        if self._slcan_token is not None:
+            can_slcan.release(self._slcan_token)
+            self._slcan_token = None
 
     def _close_internal(self) -> None:
         bus, self._bus = self._bus, None
-        if bus is not None:
-            bus.shutdown()
+        try:
+            if bus is not None:
+                bus.shutdown()
+        finally:
+            self._release_slcan()
 
     def _check_heartbeat(self, now: float) -> None:
         settings = self.mapping.can
@@ -157,14 +147,6 @@ class CANController(Controller):
             self._problem("bad_frames", f"malformed frame: {exc}")
             return []
         except can.CanOperationError as exc:
-            if isinstance(exc.__cause__, ValueError):  # slcan: undecodable bytes on the line
-                # python-can's slcan keeps the undecodable bytes in its line buffer and would
-                # fail on every later frame: drop them, as the adapter's next CR would.
-                buffer = getattr(bus, "_buffer", None)
-                if isinstance(buffer, bytearray):
-                    buffer.clear()
-                self._problem("bad_frames", f"malformed frame: {exc.__cause__}")
-                return []
             raise DeviceLostError(f"{self.url}: {exc} ({exc.__cause__ or 'bus error'})") from None
         except OSError as exc:
             raise DeviceLostError(f"{self.url}: {exc}") from None
