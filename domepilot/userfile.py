@@ -14,6 +14,7 @@ from __future__ import annotations
 import json
 import math
 import os
+import re
 import stat
 import tomllib
 from collections.abc import Callable
@@ -28,6 +29,8 @@ from domepilot.limits import (
 )
 
 ErrorFactory = Callable[[Any, str], Exception]
+LineErrorFactory = Callable[[Any, str, "int | None"], Exception]
+"""``error(source, message, line)``: for text that does not parse, with the line (from 1) or None."""
 BOM = "\ufeff"
 
 
@@ -196,13 +199,40 @@ def _too_deep(source: Any, error: ErrorFactory) -> Exception:
     return error(source, f"nested more than {MAX_NESTING_DEPTH} tables/arrays deep")
 
 
-def load_toml(text: str, source: Any, error: ErrorFactory = _default_error) -> dict[str, Any]:
+_TOML_AT_LINE = re.compile(r"\(at line (\d+), column \d+\)$")
+
+
+def toml_error_line(exc: tomllib.TOMLDecodeError, text: str) -> int | None:
+    """The line (from 1) of ``text`` that tomllib's error names, or None.
+
+    Python 3.14's tomllib keeps it in ``lineno``; before that it is only in the message, which
+    ends ``(at line N, column M)`` or ``(at end of document)`` (the last line). This is the one
+    place that reads it there."""
+    lineno = getattr(exc, "lineno", None)
+    if isinstance(lineno, int):
+        return lineno
+    message = str(exc)
+    m = _TOML_AT_LINE.search(message)
+    if m:
+        return int(m.group(1))
+    if message.endswith("(at end of document)"):
+        return text.count("\n") + 1
+    return None
+
+
+def load_toml(text: str, source: Any, error: ErrorFactory = _default_error, *,
+              syntax_error: LineErrorFactory | None = None) -> dict[str, Any]:
     """TOML ``text`` as a table, bounded by :func:`check_tree`; ``error(source, ...)`` when it is not
-    valid TOML (tomllib's message, with its line) or out of bounds."""
+    valid TOML (tomllib's message, with its line) or out of bounds. ``syntax_error(source, message,
+    line)``, where given, is used instead for text tomllib cannot parse, with the line it names
+    (:func:`toml_error_line`), so a caller need not read the line out of the message."""
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
-        raise error(source, f"not valid TOML: {exc}") from None
+        message = f"not valid TOML: {exc}"
+        if syntax_error is not None:
+            raise syntax_error(source, message, toml_error_line(exc, text)) from None
+        raise error(source, message) from None
     except RecursionError:
         raise _too_deep(source, error) from None
     except ValueError as exc:   # an integer literal beyond Python's digit limit

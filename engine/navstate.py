@@ -29,7 +29,7 @@ from scipy.spatial.transform import Rotation
 
 from domepilot import limits as _limits
 from domepilot.engine.camera import Pose, look_at_rotation, normalize
-from domepilot.engine.errors import EngineError, NavigationStateError
+from domepilot.engine.errors import NavigationStateError, TimeFormatError
 from domepilot.engine.galactic import ICRF_TO_GALACTIC_ROTATION, WORLD_UP_ICRF
 from domepilot.engine.timeutil import parse_time, to_iso
 from domepilot.values import is_real
@@ -59,26 +59,26 @@ def spice_date_to_iso(text: str) -> str | None:
             f"{'.' + frac if frac else ''}Z")
 
 
-def _vector(value: Any, where: str) -> np.ndarray:
+def _vector(value: Any, where: str, key: str) -> np.ndarray:
     if isinstance(value, dict):
         try:
             value = [value["x"], value["y"], value["z"]]
         except KeyError:
-            raise NavigationStateError(f"{where}: a vector needs keys x, y, z, got {sorted(value)}") from None
+            raise NavigationStateError(where, f"a vector needs keys x, y, z, got {sorted(value)}", key=key) from None
     if not isinstance(value, (list, tuple)) or len(value) != 3:
-        raise NavigationStateError(f"{where}: expected three numbers, got {value!r}")
+        raise NavigationStateError(where, f"expected three numbers, got {value!r}", key=key)
     try:
         v = np.array([float(x) for x in value])
     except (TypeError, ValueError):
-        raise NavigationStateError(f"{where}: expected three numbers, got {value!r}") from None
+        raise NavigationStateError(where, f"expected three numbers, got {value!r}", key=key) from None
     if not np.all(np.isfinite(v)):
-        raise NavigationStateError(f"{where}: values must be finite, got {value!r}")
+        raise NavigationStateError(where, f"values must be finite, got {value!r}", key=key)
     return v
 
 
-def _angle(value: Any, where: str) -> float:
+def _angle(value: Any, where: str, key: str) -> float:
     if not is_real(value):
-        raise NavigationStateError(f"{where}: expected a finite number of radians, got {value!r}")
+        raise NavigationStateError(where, f"expected a finite number of radians, got {value!r}", key=key)
     return float(value)
 
 
@@ -101,31 +101,31 @@ class NavigationState:
     def from_dict(cls, data: Any, where: str = "navigation state") -> NavigationState:
         """Read OpenSpace's keys (either capitalisation); unknown keys are errors naming the key."""
         if not isinstance(data, dict):
-            raise NavigationStateError(f"{where}: expected a table of keys (Anchor, Position, ...), got {data!r}")
+            raise NavigationStateError(where, f"expected a table of keys (Anchor, Position, ...), got {data!r}")
         norm: dict[str, Any] = {}
         for key, value in data.items():
             if str(key).lower() in _IGNORED_KEYS:
                 continue
             canon = _KEYS.get(str(key).lower())
             if canon is None:
-                raise NavigationStateError(
-                    f"{where}: unknown key {key!r}; known keys are {', '.join(_KEYS.values())}")
+                raise NavigationStateError(where, f"unknown key {key!r}; known keys are {', '.join(_KEYS.values())}")
             norm[canon] = value
         for required in ("Anchor", "Position"):
             if required not in norm:
-                raise NavigationStateError(f"{where}: missing key {required!r}")
+                raise NavigationStateError(where, f"missing key {required!r}")
         anchor = norm["Anchor"]
         if not isinstance(anchor, str) or not anchor:
-            raise NavigationStateError(f"{where}.Anchor: expected a node identifier, got {anchor!r}")
+            raise NavigationStateError(where, f"expected a node identifier, got {anchor!r}", key="Anchor")
         aim = norm.get("Aim") or None
         if aim is not None and not isinstance(aim, str):
-            raise NavigationStateError(f"{where}.Aim: expected a node identifier, got {aim!r}")
+            raise NavigationStateError(where, f"expected a node identifier, got {aim!r}", key="Aim")
         frame = norm.get("ReferenceFrame") or None
         if frame is not None and not isinstance(frame, str):
-            raise NavigationStateError(f"{where}.ReferenceFrame: expected a node identifier or 'Root', got {frame!r}")
-        up = _vector(norm["Up"], f"{where}.Up") if norm.get("Up") is not None else None
+            raise NavigationStateError(where, f"expected a node identifier or 'Root', got {frame!r}",
+                                      key="ReferenceFrame")
+        up = _vector(norm["Up"], where, "Up") if norm.get("Up") is not None else None
         if up is not None and not np.any(up):
-            raise NavigationStateError(f"{where}.Up: must not be the zero vector")
+            raise NavigationStateError(where, "must not be the zero vector", key="Up")
         if up is not None and not 1e-150 < np.max(np.abs(up)) < 1e150:
             up = up / np.max(np.abs(up))   # a direction: scaled so its square neither overflows nor vanishes
         stamp = norm.get("Timestamp")
@@ -134,11 +134,11 @@ class NavigationState:
         if stamp is not None:
             try:
                 parse_time(stamp, f"{where}.Timestamp")
-            except EngineError as exc:
-                raise NavigationStateError(str(exc)) from None
-        return cls(anchor, _vector(norm["Position"], f"{where}.Position"), aim, frame, up,
-                   _angle(norm.get("Yaw", 0.0), f"{where}.Yaw"),
-                   _angle(norm.get("Pitch", 0.0), f"{where}.Pitch"), stamp)
+            except TimeFormatError as exc:
+                raise NavigationStateError(where, exc.detail, key="Timestamp") from exc
+        return cls(anchor, _vector(norm["Position"], where, "Position"), aim, frame, up,
+                   _angle(norm.get("Yaw", 0.0), where, "Yaw"),
+                   _angle(norm.get("Pitch", 0.0), where, "Pitch"), stamp)
 
     @classmethod
     def from_file(cls, path: str | Path) -> NavigationState:
@@ -148,7 +148,7 @@ class NavigationState:
         p = Path(path)
 
         def error(where: Any, message: str) -> NavigationStateError:
-            return NavigationStateError(f"{where}: {message}")
+            return NavigationStateError(str(where), message)
 
         data = load_json(read_text(p, "a .navstate file", error=error), p, error)
         return cls.from_dict(data, str(p))
@@ -204,7 +204,7 @@ class NavigationState:
             scene.node(self.aim, f"{where}.Aim")   # must exist; does not turn the view (OpenSpace)
         look_rf = -pos_rf
         if np.linalg.norm(look_rf) == 0:
-            raise NavigationStateError(f"{where}.Position: the camera sits on the point it should look at")
+            raise NavigationStateError(where, "the camera sits on the point it should look at", key="Position")
         # Without Up, OpenSpace uses world +Y (Galactic), not the reference frame's +Y.
         up_rf = self.up if self.up is not None else frame.inv().apply(WORLD_UP_ICRF)
         neutral = look_at_rotation(look_rf, up_rf)

@@ -38,13 +38,13 @@ def parse_time(value: str | float | int | None, where: str = "time") -> float:
     if value is None:
         value = DEFAULT_EPOCH_ISO
     if isinstance(value, bool):
-        raise TimeFormatError(f"{where}: expected an ISO-8601 UTC time or J2000 seconds, got {value!r}")
+        raise TimeFormatError(where, f"expected an ISO-8601 UTC time or J2000 seconds, got {value!r}")
     if isinstance(value, (int, float)):
         if not math.isfinite(value):
-            raise TimeFormatError(f"{where}: time must be finite, got {value!r}")
+            raise TimeFormatError(where, f"time must be finite, got {value!r}")
         return float(value)
     if not isinstance(value, str):
-        raise TimeFormatError(f"{where}: expected an ISO-8601 UTC time or J2000 seconds, got {value!r}")
+        raise TimeFormatError(where, f"expected an ISO-8601 UTC time or J2000 seconds, got {value!r}")
     text = value.strip()
     if _NUMBER.match(text):
         return parse_time(float(text), where)
@@ -57,7 +57,7 @@ def _iso_to_tdb_s(text: str, where: str) -> float:
         dt = datetime.fromisoformat(iso)
     except ValueError:
         raise TimeFormatError(
-            f"{where}: cannot read {text!r} as a time; use ISO-8601 UTC like "
+            where, f"cannot read {text!r} as a time; use ISO-8601 UTC like "
             f"'2026-12-14T20:00:00Z' or J2000 TDB seconds like 851000000"
         ) from None
     if dt.tzinfo is None:

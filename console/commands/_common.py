@@ -96,13 +96,13 @@ def check_time_option(value: str | None, option: str = "--at") -> None:
         return
     from domepilot.console.errors import ConsoleError
     from domepilot.engine.ephemeris import range_problem
-    from domepilot.engine.errors import EngineError
+    from domepilot.engine.errors import TimeFormatError
     from domepilot.engine.timeutil import parse_time
 
     try:
         t_tdb_s = parse_time(value, option)
-    except EngineError as exc:
-        raise ConsoleError(str(exc)) from None
+    except TimeFormatError as exc:
+        raise ConsoleError(f"{option}: {exc.detail}") from exc
     problem = range_problem(t_tdb_s)
     if problem:
         raise ConsoleError(f"{option} {value}: {problem}")

@@ -70,6 +70,6 @@ def check_idle(schedule: Schedule, profile: Any = None, scene: Any = None) -> No
     try:
         IdleMotion(idle, scene, load_profile(profile or "dome-unidirectional"))
     except NodeNotFoundError as exc:
-        raise ShowFileError(f, str(exc), key=f"idle.options.{IDLE_TARGET_KEY}") from None
+        raise ShowFileError(f, exc.detail, key=f"idle.options.{IDLE_TARGET_KEY}") from exc
     except BehaviorParamError as exc:
-        raise ShowFileError(f, str(exc), key="idle.options") from None
+        raise ShowFileError(f, exc.detail, key=f"idle.options.{exc.key}" if exc.key else "idle.options") from exc

@@ -37,7 +37,6 @@ the key (``show[1].every_min``); the CLI turns them into exit status 2.
 from __future__ import annotations
 
 import datetime as dt
-import re
 import zoneinfo
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -178,11 +177,10 @@ def load_schedule(path: str | Path) -> Schedule:
     text = read_utf8(p, "a schedule file", missing="schedule file not found",
                      error=lambda f, m: ShowFileError(str(f), m))
 
-    def error(_source: Any, message: str) -> ShowFileError:
-        m = re.search(r"at line (\d+)", message) if message.startswith("not valid TOML") else None
-        return ShowFileError(where, message, line=int(m.group(1)) if m else None)
+    def error(_source: Any, message: str, line: int | None = None) -> ShowFileError:
+        return ShowFileError(where, message, line=line)
 
-    return parse_schedule(load_toml(text, p, error), p)
+    return parse_schedule(load_toml(text, p, error, syntax_error=error), p)
 
 
 def parse_schedule(raw: dict[str, Any], path: Path) -> Schedule:
@@ -367,14 +365,12 @@ def _check_idle_behaviour(name: str, options: dict[str, Any], f: str) -> None:
     the behaviour. Whether the target exists is checked against the scene when the exhibit
     starts (:func:`console.exhibit.idle.check_idle_target`).
     """
-    from domepilot.engine.behaviors import BEHAVIORS, BehaviorParamError, check_behavior, get_behavior
+    from domepilot.engine.behaviors import BehaviorParamError, check_behavior, get_behavior
 
     try:
         get_behavior(name, "idle.behavior")
     except BehaviorParamError as exc:
-        known = ", ".join(sorted(BEHAVIORS))
-        hint = str(exc).split("; ", 1)[1] if "; " in str(exc) else f"known behaviors: {known}"
-        raise ShowFileError(f, f"unknown behavior {name!r}; {hint}", key="idle.behavior") from None
+        raise ShowFileError(f, exc.detail, key="idle.behavior") from exc
     target = options.get(IDLE_TARGET_KEY, DEFAULT_IDLE_TARGET)
     if not isinstance(target, str) or not target.strip():
         raise ShowFileError(f, f"expected a scene node name such as 'Earth', got {target!r}",
@@ -384,7 +380,7 @@ def _check_idle_behaviour(name: str, options: dict[str, Any], f: str) -> None:
         try:
             check_behavior(name, {key: value}, f"behavior {name!r}")
         except BehaviorParamError as exc:
-            raise ShowFileError(f, str(exc), key=f"idle.options.{key}") from None
+            raise ShowFileError(f, exc.detail, key=f"idle.options.{exc.key or key}") from exc
     if "period_s" in params and "angular_speed_deg_s" in params:
         raise ShowFileError(f, "give either period_s or angular_speed_deg_s, not both",
                             key="idle.options.angular_speed_deg_s")

@@ -135,7 +135,9 @@ class ShowCache:
             scene = Scene.default(at=show.time)
             plans = preflight(show, scene, profile)
         except (ConsoleError, EngineError) as exc:
-            raise ShowUnavailable(str(exc)) from None
+            # The message is the cause's own (it names the file, cue and key); the cause stays
+            # attached for a caller that wants its parts.
+            raise ShowUnavailable(str(exc)) from exc
         self.loads += 1
         log.info("loaded %s: %d cues, planned flights %.1f s", p, len(show.cues),
                  sum(pl.duration_s for pl in plans))

@@ -42,7 +42,7 @@ def require_dask() -> Any:
     try:
         return import_optional("distributed", "farm", "render --cluster")
     except MissingExtraError as exc:
-        raise FarmError(str(exc)) from None
+        raise FarmError(str(exc)) from exc   # the same words (what to install), exit status 2
 
 
 @dataclass

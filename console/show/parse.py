@@ -9,7 +9,6 @@ Scene-dependent checks (do the targets exist, can each flight be planned) are in
 from __future__ import annotations
 
 import difflib
-import re
 import unicodedata
 from dataclasses import replace
 from pathlib import Path
@@ -87,17 +86,11 @@ class _Parser:
         self.file = str(path)
         self.default_curve: str | None = None   # the show's curve, once read (cues need it)
 
-        def error(_source: Any, message: str) -> ShowFileError:
-            line = None
-            if message.startswith("not valid TOML"):
-                m = re.search(r"at line (\d+)", message)
-                line = int(m.group(1)) if m else None
-                if line is None and "end of document" in message:
-                    line = text.count("\n") + 1
+        def error(_source: Any, message: str, line: int | None = None) -> ShowFileError:
             return ShowFileError(self.file, message, line=line)
 
         text = text[1:] if text.startswith("\ufeff") else text   # a byte-order mark, as from a file
-        self.data = load_toml(text, self.path, error)
+        self.data = load_toml(text, self.path, error, syntax_error=error)
         self.lines = LineIndex(text)
         self.cue_names: list[str] = []
         self._seen_names: dict[str, int] = {}
@@ -203,30 +196,33 @@ class _Parser:
         return name
 
     def curve(self, value: Any, cue: int | None, key: str) -> str:
+        from domepilot.engine.errors import SpecError
         from domepilot.engine.path.curves import get_curve
 
         try:
             get_curve(value, "curve")
-        except EngineError as exc:
-            raise self.error(str(exc).removeprefix("curve: "), cue, key) from None
+        except SpecError as exc:
+            raise self.error(exc.detail, cue, key) from exc
         return value
 
     def time(self, value: Any) -> str | float:
         from domepilot.engine.ephemeris import range_problem
+        from domepilot.engine.errors import TimeFormatError
         from domepilot.engine.timeutil import parse_time
 
         if isinstance(value, bool) or not isinstance(value, (str, int, float)):
             raise self.error("must be ISO-8601 UTC text or J2000 TDB seconds", None, "time")
         try:
             t_tdb_s = parse_time(value, "time")
-        except EngineError as exc:
-            raise self.error(str(exc).removeprefix("time: "), None, "time") from None
+        except TimeFormatError as exc:
+            raise self.error(exc.detail, None, "time") from exc
         problem = range_problem(t_tdb_s)
         if problem:
             raise self.error(problem, None, "time")
         return value
 
     def navigation_state(self, value: Any, cue: int | None, key: str):
+        from domepilot.engine.errors import NavigationStateError
         from domepilot.engine.navstate import NavigationState
 
         self.table(value, cue, key, "a navigation state: Anchor, Position, ...")
@@ -235,12 +231,12 @@ class _Parser:
 
         try:
             state = NavigationState.from_dict(value, "navigation state")
-        except EngineError as exc:
-            raise self.error(str(exc).removeprefix("navigation state").lstrip(".: "), cue, key) from None
+        except NavigationStateError as exc:
+            raise self.error(exc.detail, cue, f"{key}.{exc.key}" if exc.key else key) from exc
         try:
             return check_extent(state, "navigation state")
         except ExtentError as exc:
-            raise self.error(exc.detail, cue, f"{key}.{exc.key}") from None
+            raise self.error(exc.detail, cue, f"{key}.{exc.key}") from exc
 
     # -- cues ---------------------------------------------------------------------------------
 
@@ -306,7 +302,6 @@ class _Parser:
     def recording(self, value: Any, i: int) -> tuple[Path, str]:
         """A recorded flight's file (relative to the show file) and the node it ends at; the file
         is read here, so a show with a bad recording is refused before anything plays."""
-        from domepilot.engine.errors import EngineError
         from domepilot.engine.formats.recorded_flight import recording_end_anchor
 
         text = self.text(value, i, "flight.recording", "the name of a recording file (.osrectxt, .osrec, "
@@ -432,8 +427,5 @@ class _Parser:
         try:
             checked = check_behavior(behavior, params, "stop")
         except BehaviorParamError as exc:
-            m = re.search(r"key '([^']+)'", str(exc))
-            key = f"{prefix}{m.group(1)}" if m else f"{prefix}behavior"
-            message = re.sub(r"^stop: (key '[^']+': )?", "", str(exc))
-            raise self.error(message, cue, key) from None
+            raise self.error(exc.detail, cue, f"{prefix}{exc.key or 'behavior'}") from exc
         return StopSpec(until, duration, behavior, {k: checked[k] for k in params})

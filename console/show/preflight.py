@@ -55,7 +55,7 @@ def check_targets(show: Show, scene) -> None:
                 line = LineIndex(read_utf8(show.file)).line(None, "", "start")
             except EngineError:
                 line = None
-            raise ShowFileError(str(show.file), str(exc), key="start", line=line) from None
+            raise ShowFileError(str(show.file), exc.detail, key="start", line=line) from exc
     for cue in show.cues:
         for k, wp in enumerate(cue.waypoints):
             ins = wp.instruction
@@ -69,7 +69,7 @@ def check_targets(show: Show, scene) -> None:
                             scene.node(name)
             except NodeNotFoundError as exc:
                 key = "target" if ns is None else "navigation_state"
-                raise _error(show, cue, _waypoint_key(cue, k, key), str(exc)) from None
+                raise _error(show, cue, _waypoint_key(cue, k, key), exc.detail) from exc
 
 
 def preflight(show: Show, scene, profile) -> list[CuePlan]:

@@ -27,7 +27,7 @@ from domepilot.engine.easing import SMOOTHERSTEP_PEAK_SLOPE, smootherstep, smoot
 from domepilot.engine.ephemeris import clamp_to_range
 from domepilot.engine.errors import BehaviorParamError
 from domepilot.limits import MAX_EASE_S, MAX_PERIOD_S, MIN_TIME_STEP_S
-from domepilot.values import is_real, is_vec3
+from domepilot.values import ValueProblem, is_real, is_vec3, real
 
 DEFAULT_EASE_S = 2.0
 
@@ -207,8 +207,8 @@ def rate_from_params(params: Mapping[str, Any], where: str, default_period_s: fl
     period = params.get("period_s")
     speed = params.get("angular_speed_deg_s")
     if period is not None and speed is not None:
-        raise BehaviorParamError(f"{where}: key 'angular_speed_deg_s': give either period_s or "
-                                 "angular_speed_deg_s, not both")
+        raise BehaviorParamError(where, "give either period_s or angular_speed_deg_s, not both",
+                                 key="angular_speed_deg_s")
     if speed is not None:
         return math.radians(float(speed))
     return 2.0 * math.pi / float(period if period is not None else default_period_s)
@@ -221,44 +221,43 @@ def validate_params(cls: type[Behavior], params: dict[str, Any], where: str) -> 
         spec = cls.PARAMS.get(key)
         if spec is None:
             known = ", ".join(sorted(cls.PARAMS)) or "none"
-            raise BehaviorParamError(f"{where}: key {key!r}: not a parameter of behavior "
-                                     f"{cls.name!r} (its parameters: {known})")
-        out[key] = _check(spec, value, f"{where}: key {key!r}")
+            raise BehaviorParamError(where, f"not a parameter of behavior {cls.name!r} (its parameters: {known})",
+                                     key=key)
+        try:
+            out[key] = _check(spec, value)
+        except ValueProblem as exc:
+            raise BehaviorParamError(where, exc.detail, key=key) from exc
     for key, spec in cls.PARAMS.items():
         if key not in out and spec.default is not None:
             out[key] = spec.default
     return out
 
 
-def _check(spec: Param, value: Any, where: str) -> Any:
+def _check(spec: Param, value: Any) -> Any:
+    """``value`` checked against ``spec``; ValueProblem says what is wrong."""
     if spec.kind == "bool":
         if not isinstance(value, bool):
-            raise BehaviorParamError(f"{where}: expected true or false, got {value!r}")
+            raise ValueProblem(f"expected true or false, got {value!r}")
         return value
     if spec.kind == "str":
         if not isinstance(value, str) or (spec.choices and value not in spec.choices):
-            raise BehaviorParamError(f"{where}: expected one of {', '.join(spec.choices)}, got {value!r}")
+            raise ValueProblem(f"expected one of {', '.join(spec.choices)}, got {value!r}")
         return value
     if spec.kind == "axis":
         if isinstance(value, str):
             if value not in spec.choices:
-                raise BehaviorParamError(f"{where}: expected one of {', '.join(spec.choices)} or three "
-                                         f"numbers (world ICRF axes), got {value!r}")
+                raise ValueProblem(f"expected one of {', '.join(spec.choices)} or three "
+                                   f"numbers (world ICRF axes), got {value!r}")
             return value
         if is_vec3(value) and any(x != 0 for x in value):
             return tuple(float(x) for x in value)
-        raise BehaviorParamError(f"{where}: expected one of {', '.join(spec.choices)} or three numbers "
-                                 f"(not all zero), got {value!r}")
+        raise ValueProblem(f"expected one of {', '.join(spec.choices)} or three numbers "
+                           f"(not all zero), got {value!r}")
     if not is_real(value):
-        raise BehaviorParamError(f"{where}: expected a number, got {value!r}")
-    v = float(value)
-    if spec.positive and v <= 0:
-        raise BehaviorParamError(f"{where}: must be positive, got {value!r}")
-    if spec.min_value is not None and v < spec.min_value:
-        raise BehaviorParamError(f"{where}: must be at least {spec.min_value:g}, got {value!r}")
-    if spec.max_value is not None and v > spec.max_value:
-        raise BehaviorParamError(f"{where}: must be at most {spec.max_value:g}, got {value!r}")
-    return v
+        raise ValueProblem(f"expected a number, got {value!r}")
+    if spec.positive and value <= 0:
+        raise ValueProblem(f"must be positive, got {value!r}")
+    return real(value, minimum=spec.min_value, maximum=spec.max_value)
 
 
 EASE_PARAM = Param("number", DEFAULT_EASE_S, "ease-in and ease-out time, s", min_value=0.0,

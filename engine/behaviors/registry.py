@@ -35,8 +35,8 @@ def get_behavior(name: str, where: str = "behavior") -> type[Behavior]:
     except (KeyError, TypeError):
         close = difflib.get_close_matches(str(name), list(BEHAVIORS), n=1)
         hint = f"did you mean {close[0]!r}? " if close else ""
-        raise BehaviorParamError(f"{where}: unknown behavior {name!r}; {hint}known behaviors: "
-                                 f"{', '.join(sorted(BEHAVIORS))}") from None
+        raise BehaviorParamError(where, f"unknown behavior {name!r}; {hint}known behaviors: "
+                                 f"{', '.join(sorted(BEHAVIORS))}", suggestion=close[0] if close else None) from None
 
 
 def check_behavior(name: str, params: Mapping[str, Any], where: str) -> dict[str, Any]:

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 from domepilot.engine.errors import EngineError
 
 
@@ -18,13 +20,24 @@ class ExtentError(FormatError):
     report it under their own file and key."""
 
     def __init__(self, where: str, key: str, detail: str) -> None:
-        self.key, self.detail = key, detail
+        self.where, self.key, self.detail = where, key, detail
         super().__init__(f"{where}: key {key!r}: {detail}")
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        return (type(self), (self.where, self.key, self.detail))
 
 
 class LuaTableError(FormatError):
     """Lua-table text could not be read: a syntax error, or something that is not plain data."""
 
     def __init__(self, source: str, line: int, column: int, message: str) -> None:
-        self.source, self.line, self.column = source, line, column
-        super().__init__(f"{source}:{line}:{column}: {message}")
+        self.source, self.line, self.column, self.detail = source, line, column, message
+        super().__init__(f"{self.location}: {message}")
+
+    @property
+    def location(self) -> str:
+        """``"source:line:column"``, the message without the detail."""
+        return f"{self.source}:{self.line}:{self.column}"
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        return (type(self), (self.source, self.line, self.column, self.detail))

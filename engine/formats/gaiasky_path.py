@@ -148,14 +148,14 @@ def _time_tdb_s(token: str, where: str) -> float:
     if re.fullmatch(r"[+-]?\d+", token):
         return unix_ms_to_tdb_s(int(token))
     if _ISO_INSTANT.match(token):
-        from domepilot.engine.errors import EngineError
+        from domepilot.engine.errors import TimeFormatError
 
         # Instant.toString writes up to nanoseconds; Python's datetime keeps microseconds.
         head, _, frac = token[:-1].partition(".")
         try:
             return parse_time(head + ("." + frac[:6] if frac else "") + "Z", where)
-        except EngineError as exc:
-            raise FormatError(str(exc)) from None
+        except TimeFormatError as exc:
+            raise FormatError(f"{where}: {exc.detail}") from exc
     raise FormatError(f"{where}: time must be milliseconds since 1970 UTC (an integer) or an ISO-8601 "
                       f"UTC time like 2024-03-22T10:15:30.123Z, got {token!r}")
 

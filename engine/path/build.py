@@ -53,29 +53,35 @@ def _start_waypoint(scene: Scene, start: Any) -> Waypoint:
     if isinstance(start, NavigationState):
         try:
             return navstate_waypoint(scene, start, "start state")
-        except (NodeNotFoundError, NavigationStateError) as exc:
-            raise SpecError(str(exc)) from None
+        except NavigationStateError as exc:
+            raise SpecError(exc.location, exc.detail) from exc
+        except NodeNotFoundError as exc:
+            raise SpecError(exc.where, exc.detail) from exc
     if isinstance(start, str):
         node = scene.node(start, "start node")
         return default_waypoint(scene, node, home_waypoint(scene))
-    raise SpecError(f"start must be a Pose, a NavigationState, a node id or None, got {type(start).__name__}")
+    raise SpecError("start", f"must be a Pose, a NavigationState, a node id or None, got {type(start).__name__}")
 
 
 def _target_waypoint(scene: Scene, ins: Instruction, start: Waypoint,
                      approach_side: bool = False) -> tuple[Waypoint, str]:
     if ins.target_type == "NavigationState":
-        where = f"{ins.where}.NavigationState"
+        # The navigation state's errors name its key under the instruction's (the key path is
+        # handed down as ``where``, the spec's source kept here).
+        key = f"{ins.where}.NavigationState"
         try:
-            wp = navstate_waypoint(scene, ins.navigation_state, where)
-        except (NodeNotFoundError, NavigationStateError) as exc:
-            raise SpecError(str(exc)) from None
+            wp = navstate_waypoint(scene, ins.navigation_state, key)
+        except NavigationStateError as exc:
+            raise SpecError(ins.source, exc.detail, key=exc.location) from exc
+        except NodeNotFoundError as exc:
+            raise SpecError(ins.source, exc.detail, key=exc.where) from exc
         return wp, wp.node_id
     if ins.target is None:      # load_spec asks for a Target wherever the type is not a navigation state
-        raise SpecError(f"{ins.where}.Target: missing")
+        raise SpecError(ins.source, "missing", key=f"{ins.where}.Target")
     try:
-        node = scene.node(ins.target, f"{ins.where}.Target")
+        node = scene.node(ins.target)
     except NodeNotFoundError as exc:
-        raise SpecError(str(exc)) from None
+        raise SpecError(ins.source, exc.detail, key=f"{ins.where}.Target") from exc
     if ins.position_m is not None:
         return position_waypoint(scene, node, ins.position_m, start, ins.use_target_up), node.id
     return default_waypoint(scene, node, start, ins.height_m, ins.use_target_up, approach_side), node.id
@@ -164,9 +170,11 @@ def create_path(spec: Any, scene: Scene, start: Any = None, profile: Any = "moni
         if stamp is not None:
             scene = scene.at(stamp)
         try:
-            current = navstate_waypoint(scene, parsed.start_state, f"{parsed.source}: StartState")
-        except (NodeNotFoundError, NavigationStateError) as exc:
-            raise SpecError(str(exc)) from None
+            current = navstate_waypoint(scene, parsed.start_state, "StartState")
+        except NavigationStateError as exc:
+            raise SpecError(parsed.source, exc.detail, key=exc.location) from exc
+        except NodeNotFoundError as exc:
+            raise SpecError(parsed.source, exc.detail, key=exc.where) from exc
     else:
         # A start navigation state that carries a Timestamp (a --start .navstate file) sets the
         # scene time, as a StartState's does: the camera is where it was at that time.
@@ -183,7 +191,7 @@ def create_path(spec: Any, scene: Scene, start: Any = None, profile: Any = "moni
     segments: list[Segment | JumpSegment] = []
     for ins in parsed.instructions:
         name = ins.path_type or default_curve
-        curve_type = get_curve(name, f"{ins.where}.PathType")
+        curve_type = get_curve(name, ins.source, key=f"{ins.where}.PathType")
         # Only the comfort curve ends on the approach side; the thesis curves keep fig. 6.2.
         side = bool(getattr(curve_type, "end_on_approach_side", False))
         end, label = _target_waypoint(scene, ins, current, side)
@@ -199,8 +207,8 @@ def create_path(spec: Any, scene: Scene, start: Any = None, profile: Any = "moni
             current = end
             continue
         if via and not curve_type.accepts_waypoints:
-            raise SpecError(f"{ins.where}.Waypoints: the {name} curve flies to one target only; "
-                            f"use PathType 'Comfort' (the default) for several waypoints in one motion")
+            raise SpecError(ins.source, f"the {name} curve flies to one target only; use PathType "
+                            "'Comfort' (the default) for several waypoints in one motion", key=f"{ins.where}.Waypoints")
         ctx = CurveContext(current, end, scene.relevant, prof.roll_removal,
                            prof.clearance_radius_factor, tuple(via), easing=easing)
         geometry = build_clear(curve_type, name, ctx)

@@ -61,7 +61,9 @@ class Stop:
 
 @dataclass(frozen=True, eq=False)
 class Instruction:
-    """One instruction = one segment. ``where`` is its location for messages."""
+    """One instruction = one segment. ``where`` locates it in messages: its key path in the
+    specification ``source`` (``"Instructions[1]"`` in ``"spec.json"``), or the whole location where
+    ``source`` is empty (an instruction a show makes: ``"flight.waypoints[0]"``)."""
 
     index: int
     where: str
@@ -76,11 +78,12 @@ class Instruction:
     stop: Stop = field(default_factory=Stop)
     waypoints: tuple[Instruction, ...] = ()   # states passed through on the way (in order)
     time_s: float | None = None                 # for a waypoint: seconds after the motion starts
+    source: str = ""                            # the specification's source (file name), or ""
 
     def _key(self) -> tuple[object, ...]:
         """Every field, arrays and navigation states by their bits (what planning reads)."""
         position = None if self.position_m is None else np.asarray(self.position_m, dtype=float).tobytes()
-        return (self.index, self.where, self.target_type, self.target, self.height_m, position,
+        return (self.index, self.source, self.where, self.target_type, self.target, self.height_m, position,
                 _navigation_key(self.navigation_state), self.duration_s, self.path_type,
                 self.use_target_up, self.stop, self.waypoints, self.time_s)
 
@@ -115,10 +118,15 @@ class PathSpec:
     easing: str | None = None             # "thesis" / "domepilot"; None: the profile's
 
 
-def _unknown_key(key: str, known: tuple[str, ...], where: str) -> SpecError:
-    close = difflib.get_close_matches(str(key), known, n=1, cutoff=0.5)
+def _unknown_key(name: str, known: tuple[str, ...], source: str, key: str) -> SpecError:
+    close = difflib.get_close_matches(str(name), known, n=1, cutoff=0.5)
     hint = f"; did you mean {close[0]!r}?" if close else f" (known keys: {', '.join(known)})"
-    return SpecError(f"{where}: unknown key {key!r}{hint}")
+    return SpecError(source, f"unknown key {name!r}{hint}", key=key)
+
+
+def _sub(key: str, name: str) -> str:
+    """The key path ``key.name`` (``name`` alone at the top level)."""
+    return f"{key}.{name}" if key else name
 
 
 # Upper bounds that catch a slipped exponent before the planner meets it (it would sample a
@@ -128,29 +136,30 @@ MAX_FLIGHT_S = _limits.MAX_FLIGHT_S
 MAX_STOP_S = _limits.MAX_STOP_S       # a timed stop: at most the longest show the offline timeline plays
 
 
-def _number(value: Any, where: str, what: str, *, positive: bool = False,
+def _number(value: Any, source: str, key: str, what: str, *, positive: bool = False,
             non_negative: bool = False, maximum: float | None = None, minimum: float | None = None) -> float:
     try:
         return float(real(value, what, positive=positive, non_negative=non_negative, minimum=minimum, maximum=maximum))
     except ValueProblem as exc:
-        raise SpecError(f"{where}: {exc.detail}") from exc
+        raise SpecError(source, exc.detail, key=key) from exc
 
 
-def _navigation_state(value: Any, where: str) -> NavigationState:
+def _navigation_state(value: Any, source: str, key: str) -> NavigationState:
     from domepilot.engine.formats.errors import ExtentError
     from domepilot.engine.formats.navigation import check_extent
 
+    where = SpecError.join(source, key, "")
     try:
         # The same bounds as a show's start_state and a --start file (a slipped exponent in
         # Position, Yaw or Pitch), so nothing downstream meets an overflow.
         return check_extent(NavigationState.from_dict(value, where), where)
     except NavigationStateError as exc:
-        raise SpecError(str(exc)) from None
+        raise SpecError(source, exc.detail, key=_sub(key, exc.key) if exc.key else key) from exc
     except ExtentError as exc:
-        raise SpecError(str(exc)) from None
+        raise SpecError(source, exc.detail, key=_sub(key, exc.key)) from exc
 
 
-def _check_behavior(name: str, where: str) -> None:
+def _check_behavior(name: str, source: str, key: str) -> None:
     """A path spec's stop holds the end view (``hold``, what the runner does anyway). The other
     behaviours (orbit, time-lapse, ...) take parameters and run in a show's stop: refused here
     with a pointer to shows, and an unknown name with the known ones."""
@@ -161,151 +170,155 @@ def _check_behavior(name: str, where: str) -> None:
     if name == "hold":
         return
     if name in BEHAVIORS:
-        raise SpecError(f"{where}: {name!r} runs only in a show's stop; a path spec's stop holds the view. "
-                        f"Put it in a show file's cue: stop = {{ behavior = \"{name}\", ... }} (docs/shows.md)")
+        raise SpecError(source, f"{name!r} runs only in a show's stop; a path spec's stop holds the view. "
+                        f"Put it in a show file's cue: stop = {{ behavior = \"{name}\", ... }} (docs/shows.md)",
+                        key=key)
     close = difflib.get_close_matches(name, list(BEHAVIORS), n=1, cutoff=0.4)
     hint = f"; did you mean {close[0]!r}?" if close else ""
-    raise SpecError(f"{where}: unknown behaviour {name!r}{hint} (show behaviours: {', '.join(sorted(BEHAVIORS))}; "
-                    f"a path spec's stop takes only 'hold')")
+    raise SpecError(source, f"unknown behaviour {name!r}{hint} (show behaviours: {', '.join(sorted(BEHAVIORS))}; "
+                    f"a path spec's stop takes only 'hold')", key=key)
 
 
-def _stop(value: Any, where: str, stop_at_targets: bool) -> Stop:
+def _stop(value: Any, source: str, key: str, stop_at_targets: bool) -> Stop:
     if value is None:
         return Stop(StopKind.WAIT) if stop_at_targets else Stop()
     if isinstance(value, bool):
         return Stop(StopKind.WAIT) if value else Stop()
     if not isinstance(value, dict):
-        raise SpecError(f"{where}: must be a table with Duration (s or null) and Behavior, got {value!r}")
-    for key in value:
-        if key not in STOP_KEYS:
-            raise _unknown_key(key, STOP_KEYS, where)
+        raise SpecError(source, f"must be a table with Duration (s or null) and Behavior, got {value!r}", key=key)
+    for name in value:
+        if name not in STOP_KEYS:
+            raise _unknown_key(name, STOP_KEYS, source, key)
     behavior = value.get("Behavior")
     if behavior is not None and (not isinstance(behavior, str) or not behavior):
-        raise SpecError(f"{where}.Behavior: must be the name of an idle behaviour, got {behavior!r}")
+        raise SpecError(source, f"must be the name of an idle behaviour, got {behavior!r}", key=_sub(key, "Behavior"))
     if behavior is not None:
-        _check_behavior(behavior, f"{where}.Behavior")
+        _check_behavior(behavior, source, _sub(key, "Behavior"))
     duration = value.get("Duration")
     if duration is None:
         return Stop(StopKind.WAIT, 0.0, behavior)
-    d = _number(duration, f"{where}.Duration", "a number of seconds >= 0 or null (wait)",
+    d = _number(duration, source, _sub(key, "Duration"), "a number of seconds >= 0 or null (wait)",
                 non_negative=True, maximum=MAX_STOP_S)
     return Stop(StopKind.DURATION, d, behavior)
 
 
 def parse_instruction(data: Any, index: int, source: str, stop_at_targets: bool = False,
-                      where: str | None = None) -> Instruction:
-    """Validate one instruction (a dict of OpenSpace path instruction keys)."""
-    where = where or f"{source}: Instructions[{index}]"
+                      key: str | None = None) -> Instruction:
+    """Validate one instruction (a dict of OpenSpace path instruction keys); ``key`` locates it in
+    ``source`` (default ``Instructions[index]``)."""
+    key = key if key is not None else f"Instructions[{index}]"
+
+    def error(name: str, detail: str) -> SpecError:
+        return SpecError(source, detail, key=_sub(key, name) if name else key)
+
     if not isinstance(data, dict):
-        raise SpecError(f"{where}: must be a table of keys (TargetType, Target, ...), got {data!r}")
-    for key in data:
-        if key not in INSTRUCTION_KEYS:
-            raise _unknown_key(key, INSTRUCTION_KEYS, where)
+        raise error("", f"must be a table of keys (TargetType, Target, ...), got {data!r}")
+    for name in data:
+        if name not in INSTRUCTION_KEYS:
+            raise _unknown_key(name, INSTRUCTION_KEYS, source, key)
     if "StartState" in data and index != 0:
-        raise SpecError(f"{where}.StartState: only the first instruction may carry the start state "
-                        "(the camera jumps there before the flight)")
+        raise error("StartState", "only the first instruction may carry the start state "
+                    "(the camera jumps there before the flight)")
     target_type = data.get("TargetType")
     if target_type is None:
         target_type = "NavigationState" if "NavigationState" in data else "Node"
     if target_type not in ("Node", "NavigationState"):
-        raise SpecError(f"{where}.TargetType: must be 'Node' or 'NavigationState', got {target_type!r}")
+        raise error("TargetType", f"must be 'Node' or 'NavigationState', got {target_type!r}")
     kw: dict[str, Any] = {}
     if target_type == "Node":
         if "NavigationState" in data:
-            raise SpecError(f"{where}.NavigationState: not allowed with TargetType 'Node' "
-                            "(use TargetType 'NavigationState', or Target with Height/Position)")
+            raise error("NavigationState", "not allowed with TargetType 'Node' "
+                        "(use TargetType 'NavigationState', or Target with Height/Position)")
         target = data.get("Target")
         if target is None:
-            raise SpecError(f"{where}.Target: missing; a Node instruction needs the target node's id")
+            raise error("Target", "missing; a Node instruction needs the target node's id")
         if not isinstance(target, str) or not target:
-            raise SpecError(f"{where}.Target: must be a node identifier, got {target!r}")
+            raise error("Target", f"must be a node identifier, got {target!r}")
         kw["target"] = target
         if "Height" in data and "Position" in data:
-            raise SpecError(f"{where}.Position: contradicts Height; give either a height above the "
-                            "node or a position relative to it")
+            raise error("Position", "contradicts Height; give either a height above the "
+                        "node or a position relative to it")
         if "Height" in data:
-            kw["height_m"] = _number(data["Height"], f"{where}.Height",
+            kw["height_m"] = _number(data["Height"], source, _sub(key, "Height"),
                                      "a number of metres >= 0 above the bounding sphere", non_negative=True,
                                      maximum=MAX_DISTANCE_M)
         if "Position" in data:
             pos = data["Position"]
             if not is_vec3(pos):
-                raise SpecError(f"{where}.Position: must be three finite numbers (m, relative to the "
-                                f"target node), got {pos!r}")
+                raise error("Position", f"must be three finite numbers (m, relative to the target node), "
+                            f"got {pos!r}")
             p = np.array(pos, dtype=float)
             if np.max(np.abs(p)) > MAX_DISTANCE_M:
-                raise SpecError(f"{where}.Position: each number must be at most {MAX_DISTANCE_M:g} m in "
-                                f"size, got {pos!r}")
+                raise error("Position", f"each number must be at most {MAX_DISTANCE_M:g} m in size, got {pos!r}")
             if np.max(np.abs(p)) < _limits.MIN_OFFSET_M:
-                raise SpecError(f"{where}.Position: must not be [0, 0, 0] (the node's centre) or within "
-                                f"{_limits.MIN_OFFSET_M:g} m of it, got {pos!r}")
+                raise error("Position", f"must not be [0, 0, 0] (the node's centre) or within "
+                            f"{_limits.MIN_OFFSET_M:g} m of it, got {pos!r}")
             kw["position_m"] = p
     else:
-        for key in ("Target", "Height", "Position"):
-            if key in data:
-                raise SpecError(f"{where}.{key}: not allowed with TargetType 'NavigationState' "
-                                "(the navigation state gives the whole end state)")
+        for name in ("Target", "Height", "Position"):
+            if name in data:
+                raise error(name, "not allowed with TargetType 'NavigationState' "
+                            "(the navigation state gives the whole end state)")
         if "NavigationState" not in data:
-            raise SpecError(f"{where}.NavigationState: missing; TargetType 'NavigationState' needs one")
-        kw["navigation_state"] = _navigation_state(data["NavigationState"], f"{where}.NavigationState")
+            raise error("NavigationState", "missing; TargetType 'NavigationState' needs one")
+        kw["navigation_state"] = _navigation_state(data["NavigationState"], source, _sub(key, "NavigationState"))
     if "Duration" in data:
         d = data["Duration"]
         # OpenSpace's createPath: a duration of zero is an instant jump to the end state.
         instant = is_real(d) and d == 0
         kw["duration_s"] = 0.0 if instant else _number(
-            d, f"{where}.Duration", "0 (an instant jump) or a positive number of seconds",
+            d, source, _sub(key, "Duration"), "0 (an instant jump) or a positive number of seconds",
             positive=True, maximum=MAX_FLIGHT_S, minimum=_limits.MIN_TIME_STEP_S)
     if "PathType" in data:
         from domepilot.engine.path.curves import get_curve
 
-        get_curve(data["PathType"], f"{where}.PathType")
+        get_curve(data["PathType"], source, key=_sub(key, "PathType"))
         kw["path_type"] = data["PathType"]
     if "UseTargetUpDirection" in data:
         flag = data["UseTargetUpDirection"]
         if not isinstance(flag, bool):
-            raise SpecError(f"{where}.UseTargetUpDirection: must be true or false, got {flag!r}")
+            raise error("UseTargetUpDirection", f"must be true or false, got {flag!r}")
         kw["use_target_up"] = flag
-    kw["stop"] = _stop(data.get("Stop"), f"{where}.Stop", stop_at_targets)
+    kw["stop"] = _stop(data.get("Stop"), source, _sub(key, "Stop"), stop_at_targets)
     if "Waypoints" in data:
         if kw.get("duration_s") == 0.0:
-            raise SpecError(f"{where}.Waypoints: an instruction with Duration 0 is an instant jump to its "
-                            "target and passes through no waypoints; give it a positive Duration")
-        kw["waypoints"] = _waypoints(data["Waypoints"], where, kw.get("duration_s"))
-    return Instruction(index, where, target_type, **kw)
+            raise error("Waypoints", "an instruction with Duration 0 is an instant jump to its "
+                        "target and passes through no waypoints; give it a positive Duration")
+        kw["waypoints"] = _waypoints(data["Waypoints"], source, _sub(key, "Waypoints"), kw.get("duration_s"))
+    return Instruction(index, key, target_type, **kw, source=source)
 
 
-def _waypoints(items: Any, where: str, duration_s: float | None) -> tuple[Instruction, ...]:
-    """The ``Waypoints`` list of an instruction: camera states passed through in one motion."""
-    w = f"{where}.Waypoints"
+def _waypoints(items: Any, source: str, key: str, duration_s: float | None) -> tuple[Instruction, ...]:
+    """The ``Waypoints`` list (at ``key``) of an instruction: camera states passed through in one motion."""
     if not isinstance(items, list) or not items:
-        raise SpecError(f"{w}: must be a non-empty list of waypoints (tables with Target or "
-                        f"NavigationState, optional Height/Position/Time), got {items!r}")
+        raise SpecError(source, f"must be a non-empty list of waypoints (tables with Target or "
+                        f"NavigationState, optional Height/Position/Time), got {items!r}", key=key)
     out = []
     last_time = 0.0
     for k, item in enumerate(items):
-        wk = f"{w}[{k}]"
+        wk = f"{key}[{k}]"
         if not isinstance(item, dict):
-            raise SpecError(f"{wk}: must be a table (Target or NavigationState, optional Height, "
-                            f"Position, Time), got {item!r}")
-        for key in item:
-            if key not in WAYPOINT_KEYS:
-                raise _unknown_key(key, WAYPOINT_KEYS, wk)
-        body = {key: v for key, v in item.items() if key != "Time"}
-        ins = parse_instruction(body, 0, "", False, where=wk)
+            raise SpecError(source, f"must be a table (Target or NavigationState, optional Height, "
+                            f"Position, Time), got {item!r}", key=wk)
+        for name in item:
+            if name not in WAYPOINT_KEYS:
+                raise _unknown_key(name, WAYPOINT_KEYS, source, wk)
+        body = {name: v for name, v in item.items() if name != "Time"}
+        ins = parse_instruction(body, 0, source, False, key=wk)
         ins = Instruction(k, wk, ins.target_type, ins.target, ins.height_m, ins.position_m,
-                          ins.navigation_state, use_target_up=ins.use_target_up)
+                          ins.navigation_state, use_target_up=ins.use_target_up, source=source)
         if "Time" in item:
-            t = _number(item["Time"], f"{wk}.Time", "a positive number of seconds after the motion starts",
+            t = _number(item["Time"], source, f"{wk}.Time", "a positive number of seconds after the motion starts",
                         positive=True, minimum=_limits.MIN_TIME_STEP_S)
             if duration_s is None:
-                raise SpecError(f"{wk}.Time: needs the instruction's Duration (the time at a waypoint "
-                                "is measured from the start of a motion of known length)")
+                raise SpecError(source, "needs the instruction's Duration (the time at a waypoint "
+                                "is measured from the start of a motion of known length)", key=f"{wk}.Time")
             if t <= last_time or t >= duration_s:
-                raise SpecError(f"{wk}.Time: must lie after the previous waypoint's time and before the "
-                                f"Duration ({duration_s:g} s), got {t:g}")
+                raise SpecError(source, f"must lie after the previous waypoint's time and before the "
+                                f"Duration ({duration_s:g} s), got {t:g}", key=f"{wk}.Time")
             last_time = t
             ins = Instruction(k, wk, ins.target_type, ins.target, ins.height_m, ins.position_m,
-                              ins.navigation_state, use_target_up=ins.use_target_up, time_s=t)
+                              ins.navigation_state, use_target_up=ins.use_target_up, time_s=t, source=source)
         out.append(ins)
     return tuple(out)
 
@@ -316,32 +329,32 @@ def parse_spec(data: Any, source: str = "spec") -> PathSpec:
                                                                    or "NavigationState" in data):
         data = {"Instructions": [data]}
     if not isinstance(data, dict):
-        raise SpecError(f"{source}: a path specification must be a table with 'Instructions', got "
+        raise SpecError(source, f"a path specification must be a table with 'Instructions', got "
                         f"{type(data).__name__}")
-    for key in data:
-        if key not in SPEC_KEYS:
-            raise _unknown_key(key, SPEC_KEYS, source)
+    for name in data:
+        if name not in SPEC_KEYS:
+            raise _unknown_key(name, SPEC_KEYS, source, "")
     if "Instructions" not in data:
-        raise SpecError(f"{source}: Instructions: missing; give a list of path instructions")
+        raise SpecError(source, "missing; give a list of path instructions", key="Instructions")
     items = data["Instructions"]
     if not isinstance(items, list) or not items:
-        raise SpecError(f"{source}: Instructions: must be a non-empty list of instructions, got {items!r}")
+        raise SpecError(source, f"must be a non-empty list of instructions, got {items!r}", key="Instructions")
     stop_at = data.get("StopAtTargets", False)
     if not isinstance(stop_at, bool):
-        raise SpecError(f"{source}: StopAtTargets: must be true or false, got {stop_at!r}")
+        raise SpecError(source, f"must be true or false, got {stop_at!r}", key="StopAtTargets")
     start = None
     if data.get("StartState") is not None:
-        start = _navigation_state(data["StartState"], f"{source}: StartState")
+        start = _navigation_state(data["StartState"], source, "StartState")
     first = items[0]
     if isinstance(first, dict) and first.get("StartState") is not None:
         # OpenSpace's createPath: the StartState of the instruction itself.
         if start is not None:
-            raise SpecError(f"{source}: Instructions[0].StartState: contradicts the specification's "
-                            "StartState; give one")
-        start = _navigation_state(first["StartState"], f"{source}: Instructions[0].StartState")
+            raise SpecError(source, "contradicts the specification's StartState; give one",
+                            key="Instructions[0].StartState")
+        start = _navigation_state(first["StartState"], source, "Instructions[0].StartState")
     easing = data.get("Easing")
     if easing is not None and easing not in EASINGS:
-        raise SpecError(f"{source}: Easing: must be one of {', '.join(repr(e) for e in EASINGS)}, got {easing!r}")
+        raise SpecError(source, f"must be one of {', '.join(repr(e) for e in EASINGS)}, got {easing!r}", key="Easing")
     instructions = tuple(parse_instruction(item, i, source, stop_at) for i, item in enumerate(items))
     return PathSpec(source, instructions, stop_at, start, easing)
 
@@ -361,7 +374,7 @@ def _lua_table(text: str, source: str) -> Any:
     try:
         return parse_lua_table(text, source)
     except LuaTableError as exc:
-        raise SpecError(str(exc)) from None
+        raise SpecError(exc.location, exc.detail) from exc
 
 
 def load_spec(spec: Any) -> PathSpec:
@@ -377,11 +390,11 @@ def load_spec(spec: Any) -> PathSpec:
         from domepilot.engine.formats.text import read_utf8
 
         p = Path(spec)
-        text = read_utf8(p, "a path specification file", error=lambda f, m: SpecError(f"{f}: {m}"))
+        text = read_utf8(p, "a path specification file", error=lambda f, m: SpecError(str(f), m))
         from domepilot.userfile import check_tree, load_json, load_toml
 
         def error(where: object, message: str) -> SpecError:
-            return SpecError(f"{where}: {message}")
+            return SpecError(str(where), message)
 
         if p.suffix.lower() == ".toml":
             data = load_toml(text, p, error)
@@ -390,4 +403,4 @@ def load_spec(spec: Any) -> PathSpec:
         else:
             data = load_json(text, p, error)
         return parse_spec(data, str(p))
-    raise SpecError(f"a path specification must be a dict or a file path, got {type(spec).__name__}")
+    raise SpecError("", f"a path specification must be a dict or a file path, got {type(spec).__name__}")

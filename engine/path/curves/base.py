@@ -102,12 +102,12 @@ def register_curve(cls: type[Curve]) -> type[Curve]:
     return cls
 
 
-def get_curve(name: str, where: str = "PathType") -> Curve:
-    """An instance of the curve type ``name``; SpecError naming ``where`` if unknown."""
+def get_curve(name: str, where: str = "PathType", *, key: str = "") -> Curve:
+    """An instance of the curve type ``name``; SpecError naming ``where`` (and ``key`` in it) if
+    unknown."""
     cls = CURVES.get(name) if isinstance(name, str) else None
     if cls is None:
         close = difflib.get_close_matches(str(name), list(CURVES), n=2, cutoff=0.4)
         hint = f"; did you mean {' or '.join(repr(c) for c in close)}?" if close else ""
-        raise SpecError(f"{where}: unknown path type {name!r}{hint} "
-                        f"(known: {', '.join(sorted(CURVES))})")
+        raise SpecError(where, f"unknown path type {name!r}{hint} (known: {', '.join(sorted(CURVES))})", key=key)
     return cls()
