@@ -81,6 +81,8 @@ STATE_RETRY_S = 5.0
 # -- devices -------------------------------------------------------------------------------------
 MAX_LAMP_QUEUE = 64
 """Lamp/state lines kept for a serial box that does not read them; older ones are dropped."""
+MAX_SLCAN_LINE_BYTES = 160
+"""Longest line from an slcan CAN adapter (an extended CAN FD frame with a time stamp is 144)."""
 
 
 def table() -> list[tuple[str, object, str]]:

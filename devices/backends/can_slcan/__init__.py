@@ -19,8 +19,9 @@ import threading
 from collections.abc import Callable
 from typing import Any
 
+from domepilot.limits import MAX_SLCAN_LINE_BYTES as MAX_LINE_BYTES
+
 SCHEME = "dpslcan"
-MAX_LINE_BYTES = 160   # the longest slcan line: an extended CAN FD frame (1+8+1+128+4 digits) and CR
 _CR, _BEL = 0x0D, 0x07
 _FD_LENGTHS = (0, 1, 2, 3, 4, 5, 6, 7, 8, 12, 16, 20, 24, 32, 48, 64)
 _HEX = frozenset("0123456789abcdefABCDEF")
