@@ -29,7 +29,7 @@ from domepilot.engine.motion import Fixed  # noqa: E402
 from domepilot.engine.navstate import NavigationState  # noqa: E402
 from domepilot.engine.node import Node  # noqa: E402
 from domepilot.engine.path import create_path  # noqa: E402
-from domepilot.engine.path.build import comfort_violations  # noqa: E402
+from domepilot.engine.path.build import MAX_DURATION_FACTOR, comfort_violations  # noqa: E402
 from domepilot.engine.profile import load_profile  # noqa: E402
 from domepilot.engine.scene import Scene  # noqa: E402
 
@@ -118,7 +118,8 @@ def check_flight(path, profile, solved: bool) -> list[str]:
             for v in comfort_violations(figures, seg.duration_s, profile):
                 problems.append(f"{v['limit']} {v['value']:.4g} > {v['allowed']:g}")
             if seg.comfort and seg.comfort.get("capped"):
-                problems.append("duration capped at 4 x the thesis default")
+                problems.append(f"duration capped at {MAX_DURATION_FACTOR:g} x the default "
+                                f"(the limits need {seg.comfort.get('needed_duration_s', 0.0) / seg.thesis_duration_s:.3g} x)")
     return problems
 
 
@@ -132,6 +133,12 @@ def fly(scene, start, target: str, profile_name: str) -> tuple[list[str], object
     except CollisionError as exc:
         return [f"refused: {exc}"], None
     return check_flight(path, profile, profile.solve_duration), path
+
+
+def duration_factors(path) -> list[float]:
+    """Solved duration / the profile's default duration of each segment of ``path`` (none if
+    refused)."""
+    return [] if path is None else [seg.duration_s / seg.thesis_duration_s for seg in path.segments]
 
 
 def random_case(rng: np.random.Generator) -> Case:
@@ -159,6 +166,7 @@ def main(argv=None) -> int:
     rng = np.random.default_rng(args.seed)
     scene = Scene.default(at=AT)
     checked = failed = skipped = 0
+    factors: list[float] = []            # solved duration / profile default, per flight
     t0 = time.perf_counter()
     for _ in range(args.count):
         case = random_case(rng)
@@ -166,7 +174,8 @@ def main(argv=None) -> int:
         if not camera_outside(sc, case):
             skipped += 1
             continue
-        problems, _ = fly(sc, start_state(case), case.target, case.profile)
+        problems, path = fly(sc, start_state(case), case.target, case.profile)
+        factors += duration_factors(path)
         checked += 1
         if problems:
             failed += 1
@@ -175,7 +184,8 @@ def main(argv=None) -> int:
     for _ in range(args.builtin):
         a, b = rng.choice(nodes, size=2, replace=False)
         prof = str(rng.choice(PROFILES))
-        problems, _ = fly(scene, str(a), str(b), prof)
+        problems, path = fly(scene, str(a), str(b), prof)
+        factors += duration_factors(path)
         checked += 1
         if problems:
             failed += 1
@@ -183,6 +193,9 @@ def main(argv=None) -> int:
     print(f"checked {checked} flights ({args.count - skipped} generated beside probes, {args.builtin} between "
           f"built-in nodes; {skipped} generated starts inside a body not flown), failed {failed}, "
           f"seed {args.seed}, {time.perf_counter() - t0:.0f} s")
+    f = np.array(factors or [1.0])
+    print(f"solved durations: {int(np.sum(f > 1.5))} over 1.5 x the profile's default, {int(np.sum(f > 4.0))} over "
+          f"4 x, longest {f.max():.2f} x (cap {MAX_DURATION_FACTOR:g} x)")
     return 0          # a measurement: the counts are the result
 
 

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from typing import Any
 
 import numpy as np
@@ -211,15 +211,16 @@ def create_path(spec: Any, scene: Scene, start: Any = None, profile: Any = "moni
                             "'Comfort' (the default) for several waypoints in one motion", key=f"{ins.where}.Waypoints")
         ctx = CurveContext(current, end, scene.relevant, prof.roll_removal,
                            prof.clearance_radius_factor, tuple(via), easing=easing)
-        geometry = build_clear(curve_type, name, ctx)
-        controls = geometry.points.in_frame(0) + current.node_position_m
-        bodies = nearby_bodies(scene, controls, current, end)
-        seg = Segment(ins.index, name, label, current, end, geometry, ins.duration_s, ins.stop,
-                      duration_rule, bodies[:2], tuple(w.time_s for w in ins.waypoints), easing)
-        seg.bodies = bodies
-        seg.size_min_diameter_deg = prof.size_change_min_diameter_deg
-        if curve_type.solve_duration and ins.duration_s is None and prof.solve_duration:
-            solve_comfort_duration(seg, prof)
+        solve = curve_type.solve_duration and ins.duration_s is None and prof.solve_duration
+
+        plan = (curve_type, name, ins, label, scene, prof, duration_rule, solve)
+        seg = _planned_segment(ctx, *plan)
+        has_variant = getattr(curve_type, "has_variant", None)
+        if has_variant is not None and has_variant(ctx):
+            # Two constructions next to a tiny end node (curves/comfort.py): each is flown at its
+            # solved duration (or the given one), and the one that meets the limits sooner is kept.
+            other = _planned_segment(dataclasses.replace(ctx, graded_small_ends=True), *plan)
+            seg = min((seg, other), key=lambda sg: _variant_rank(sg, prof, solve))
         segments.append(seg)
         current = end
     path = Path(segments, scene, prof.name, start_jump)
@@ -230,7 +231,10 @@ def create_path(spec: Any, scene: Scene, start: Any = None, profile: Any = "moni
 
 
 COMFORT_MARGIN = 1.03          # solved durations keep 3 % below each limit (sampling differs)
-MAX_DURATION_FACTOR = 4.0      # a solved duration never exceeds this x the thesis default
+MAX_DURATION_FACTOR = 6.0      # a solved duration never exceeds this x the profile's default duration
+                               # (4 until 2026-12-22: flights from probes a few metres across next to a
+                               # planet need more, a probe over Mercury -> JWST 5.2 x;
+                               # bench/flight_properties.py)
 SOLVE_SAMPLES = 2049
 REPORT_FPS = 60.0
 
@@ -275,23 +279,65 @@ def comfort_violations(figures: dict[str, float], duration_s: float, prof: Profi
     return out
 
 
+def _planned_segment(ctx: CurveContext, curve_type: Any, name: str, ins: Instruction, label: str, scene: Any,
+                     prof: Profile, duration_rule: Callable[[float], float], solve: bool) -> Segment:
+    """The segment of ``ins`` along ``curve_type``'s geometry for ``ctx`` (with its fallbacks),
+    its duration solved for the profile's limits when ``solve``."""
+    geometry = build_clear(curve_type, name, ctx)
+    start, end = ctx.start, ctx.end
+    controls = geometry.points.in_frame(0) + start.node_position_m
+    bodies = nearby_bodies(scene, controls, start, end)
+    seg = Segment(ins.index, name, label, start, end, geometry, ins.duration_s, ins.stop,
+                  duration_rule, bodies[:2], tuple(w.time_s for w in ins.waypoints), ctx.easing)
+    seg.bodies = bodies
+    seg.size_min_diameter_deg = prof.size_change_min_diameter_deg
+    if solve:
+        solve_comfort_duration(seg, prof)
+    return seg
+
+
+def _variant_rank(seg: Segment, prof: Profile, solved: bool) -> tuple[bool, float]:
+    """Order of two constructions of one segment: a proved clearance first, then (solved
+    durations) the duration the limits need, or (given durations) the largest figure over its
+    limit, as a ratio."""
+    unclear = not _is_clear(seg.geometry)
+    if solved:
+        return unclear, float(seg.comfort.get("needed_duration_s", seg.duration_s))
+    figures = comfort_figures(seg, prof, max(SOLVE_SAMPLES, int(np.ceil(seg.duration_s * REPORT_FPS)) + 1))
+    ratios = [figures[key] / float(getattr(prof, field)) for key, (field, _) in LIMITS.items()
+              if float(getattr(prof, field)) > 0.0]
+    return unclear, max(ratios, default=0.0)
+
+
 def solve_comfort_duration(seg: Segment, prof: Profile) -> None:
     """Lengthen ``seg``'s default duration to the shortest one that meets the profile's limits."""
     default_t = seg.duration_s
     cap = MAX_DURATION_FACTOR * seg.thesis_duration_s
     # Sampled as densely as the report samples (60 fps at the new duration): narrow peaks near
     # surface sites only show at that density. Each pass can only lengthen the duration.
-    for _ in range(3):
+    needed, met = default_t, False
+    # Three lengthenings at most; the last one is checked too when it reached the cap, so that the
+    # report calls a duration capped only when the limits are still broken there.
+    for k in range(4):
         T = seg.duration_s
+        if k == 3 and T < cap:
+            break
         n = max(SOLVE_SAMPLES, int(np.ceil(T * REPORT_FPS)) + 1)
         need = [v["shortest_duration_s"] for v in comfort_violations(comfort_figures(seg, prof, n), T, prof)
                 if v["shortest_duration_s"] is not None]
-        if not need or T >= cap:
+        if not need:
+            needed, met = T, True
             break
-        seg.set_duration(min(max(need) * COMFORT_MARGIN, cap))
+        needed = max(need) * COMFORT_MARGIN
+        if T >= cap or k == 3:
+            break
+        seg.set_duration(min(needed, cap))
     if seg.duration_s != default_t:
-        seg.comfort = {"solved_duration_s": seg.duration_s, "default_duration_s": default_t,
-                       "capped": seg.duration_s >= cap}
+        capped = seg.duration_s >= cap and not met
+        seg.comfort = {"solved_duration_s": seg.duration_s, "default_duration_s": default_t, "capped": capped}
+        if capped:
+            # What the limits would need (each figure scales as a power of 1/T): the report says it.
+            seg.comfort["needed_duration_s"] = max(needed, seg.duration_s)
 
 
 def share_duration(path: Path, total_s: float) -> Path:

@@ -159,8 +159,17 @@ class PerceivedDistance:
         around = np.geomspace(max(lo, 1e-9 * span), span, GRID_GEOMETRIC)
         for e in extra:
             parts += [e - around, e + around]
-        x: FloatArray = np.concatenate(parts)
-        x = np.unique(np.clip(x, 0.0, span))
+        x: FloatArray = np.unique(np.clip(np.concatenate(parts), 0.0, span))
+        # A body passed close on the way (Earth at 8,000 km on a flight to the Moon from
+        # Ganymede) is a dip in h far narrower than the grid's spacing there (1.6e8 m): the
+        # warp never saw it, and the surface rushed past at 0.86 per s for 0.7 allowed. The grid
+        # is geometric on both sides of every close approach too.
+        flybys = _close_approaches(position, x, centres, radii)
+        for e, gap in flybys:
+            near = np.geomspace(max(1e-3 * gap, 1e-9 * span), span, GRID_GEOMETRIC)
+            parts += [e - near, e + near]
+        if flybys:
+            x = np.unique(np.clip(np.concatenate(parts), 0.0, span))
         h = np.maximum(effective_distance_m(position(x), centres, radii), 1e-300)
         if self.level_weight is not None and len(x) > 2:
             # d ln h / dP = dh/ds: climbing or descending it is ~1 and the size change is the
@@ -198,6 +207,45 @@ class PerceivedDistance:
         back = self.total - np.interp(self.length_m - s, self._back.x, self._back.p)
         out: FloatArray = np.where(s <= 0.5 * self.length_m, fwd, back)
         return out
+
+
+FLYBY_FACTOR = 30.0        # a body passed within this x the grid's spacing there gets its own grid
+                           # (a dip in h wider than that is resolved already)
+_REFINE_STEPS = 3
+_REFINE_POINTS = 33
+
+
+def _close_approaches(position: Callable[[FloatArray], FloatArray], x: FloatArray, centres: FloatArray,
+                      radii: FloatArray) -> list[tuple[float, float]]:
+    """(arc length m, surface distance m) of each interior closest approach to a body that the
+    grid ``x`` (arc lengths from one end, m) resolves too coarsely: a local minimum of the
+    distance to the body's centre whose surface distance is under ``FLYBY_FACTOR`` times the
+    grid's spacing there, located to a thousandth of that spacing by repeated local sampling."""
+    if len(radii) == 0 or len(x) < 3:
+        return []
+    d = np.linalg.norm(np.asarray(position(x), float)[:, None, :] - centres[None], axis=2)   # (n, k)
+    out: list[tuple[float, float]] = []
+    for k in range(len(radii)):
+        dk = d[:, k]
+        i = int(np.argmin(dk))
+        if i == 0 or i == len(x) - 1:
+            continue                        # nearest at the half's ends: the end grids cover it
+        gap = float(dk[i] - radii[k])
+        spacing = float(x[i + 1] - x[i - 1])
+        if gap <= 0.0 or gap > FLYBY_FACTOR * spacing:
+            continue
+        lo, hi = float(x[i - 1]), float(x[i + 1])
+        best = float(x[i])
+        for _ in range(_REFINE_STEPS):
+            xs = np.linspace(lo, hi, _REFINE_POINTS)
+            dist = np.linalg.norm(np.asarray(position(xs), float) - centres[k], axis=1)
+            j = int(np.argmin(dist))
+            best, gap = float(xs[j]), float(dist[j] - radii[k])
+            step = (hi - lo) / (_REFINE_POINTS - 1)
+            lo, hi = best - step, best + step
+        if gap > 0.0:
+            out.append((best, gap))
+    return out
 
 
 def _over_one_body(segment: Segment, centres: np.ndarray, radii: np.ndarray) -> bool:

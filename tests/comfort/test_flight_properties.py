@@ -65,11 +65,11 @@ NODES = ("Sun", "Mercury", "Venus", "Earth", "Moon", "Mars", "Phobos", "Deimos",
        profile=st.sampled_from(PROFILES))
 def test_built_in_flights_never_enter_a_body_and_break_a_limit_only_where_the_solve_says_so(scene, pair, profile):
     """Every default duration here is solved: each limit of the profile, spin included, is met,
-    unless the solve reached its cap (4 x the thesis default), which the report says
-    (``comfort.capped``; ``check`` warns). The bench counts those as failures: Sun -> Apollo 11
-    on the monitor profile is one (size change 1.60 /s for 1.5 at the cap)."""
+    unless the solve reached its cap (``MAX_DURATION_FACTOR`` x the profile's default), which the
+    report says (``comfort.capped``, ``comfort.needed_duration_s``; ``check`` warns). The bench
+    counts those as failures; none of its 100 built-in flights is one (docs/benchmarks.md)."""
     problems, _ = fly(scene, pair[0], pair[1], profile)
     entered = [p for p in problems if p.startswith(("enters", "refused"))]
     assert not entered, f"{pair[0]} -> {pair[1]} on {profile}: {entered}"
     if problems:
-        assert "duration capped at 4 x the thesis default" in problems, f"{pair[0]} -> {pair[1]}: {problems}"
+        assert any(p.startswith("duration capped at") for p in problems), f"{pair[0]} -> {pair[1]}: {problems}"

@@ -56,7 +56,8 @@ GRADE = 3.0                   # graded knots: neighbouring chords differ by at m
 
 
 def _graded(items: list[Knot], node_delta_m: np.ndarray, d_start: np.ndarray | None = None,
-            d_end: np.ndarray | None = None) -> tuple[list[Knot], np.ndarray]:
+            d_end: np.ndarray | None = None,
+            runs_m: tuple[float, float] = (math.inf, math.inf)) -> tuple[list[Knot], np.ndarray]:
     """Knots with extra points on each chord, spaced geometrically away from both of its knots.
 
     ``items``: knots (tag, offset m, local scale m, is a waypoint). A C2 spline through knots
@@ -67,7 +68,8 @@ def _graded(items: list[Knot], node_delta_m: np.ndarray, d_start: np.ndarray | N
     knot it is near (offsets stay exact near small nodes). Next to a radial end (``d_start``,
     ``d_end``) the points lie on the radial line instead: the camera leaves straight out and
     arrives straight in along its final view over many local scales, so the view does not swing
-    round a small target in the last seconds.
+    round a small target in the last seconds; ``runs_m`` (start, end) end those radial runs (m
+    from the knot) where the body beside the end stops mattering (:func:`_radial_run_m`).
     Returns (knots with the extra points, index of the original chord each new chord lies on).
     """
     pts = TaggedPoints.build([(k[0], k[1]) for k in items], node_delta_m).in_frame(START)
@@ -92,10 +94,10 @@ def _graded(items: list[Knot], node_delta_m: np.ndarray, d_start: np.ndarray | N
         ub = -d_end if (j == len(chords) - 1 and d_end is not None
                         and local[-1] < RADIAL_GRADING_RATIO * chord) else u
         for x in near_a[near_a < limit]:
-            out.append((items[j][0], items[j][1] + ua * x, x, False))
+            out.append((items[j][0], items[j][1] + (ua if x <= runs_m[0] else u) * x, x, False))
             owner.append(j)
         for x in near_b[near_b < limit][::-1]:
-            out.append((items[j + 1][0], items[j + 1][1] - ub * x, x, False))
+            out.append((items[j + 1][0], items[j + 1][1] - (ub if x <= runs_m[1] else u) * x, x, False))
             owner.append(j)
         out.append(items[j + 1])
         owner.append(j)
@@ -177,12 +179,21 @@ class Comfort(Curve):
     accepts_waypoints = True
     end_on_approach_side = True   # default end states near a big body: on the side flown in from
 
+    @staticmethod
+    def has_variant(ctx: CurveContext) -> bool:
+        """Whether ``graded_small_ends`` builds a different curve for ``ctx`` (a tiny radial end)."""
+        return has_small_radial_end(ctx)
+
     def build(self, ctx: CurveContext) -> CurveGeometry:
         s, e = ctx.start.offset_m, ctx.end.offset_m
         rs, re = ctx.start.node_radius_m, ctx.end.node_radius_m
         d_start = normalize(s) if 0.0 < np.linalg.norm(s) < RADIAL_FACTOR * rs else None
         d_end = normalize(e) if 0.0 < np.linalg.norm(e) < RADIAL_FACTOR * re else None
         reach = float(np.linalg.norm(ctx.end.position_m - ctx.start.position_m))
+        if ctx.graded_small_ends and has_small_radial_end(ctx):
+            # The graded variant also climbs off a body it would only graze (climb_away).
+            d_start = None if d_start is None else climb_away(ctx.relevant, ctx.start.position_m, d_start)
+            d_end = None if d_end is None else climb_away(ctx.relevant, ctx.end.position_m, d_end)
         # Radial from a small node can point into the body beside it (a probe's Moon-facing side):
         # leaving (arriving) turns away from every body that ray would enter.
         if d_start is not None:
@@ -197,6 +208,16 @@ class Comfort(Curve):
         knots.append((END, e, max(float(np.linalg.norm(e)), re), True))
         smooth = len(ctx.waypoints) > 0
         idx = ctx.relevant
+        # Variant (``graded_small_ends``): a radial end at a tiny node (a probe, a surface site)
+        # graded even without interior knots. One cubic piece from a 5 m handle to a 1e12 m chord
+        # bends within metres, which can take the camera back through the node (a 3 m probe left
+        # towards Pluto: the camera passed 0.8 m inside it, the probe's size changing at 270 per
+        # s); the build tries both and keeps the one whose solved duration is shorter.
+        tiny = ctx.graded_small_ends and has_small_radial_end(ctx)
+        # ... and the radial leave and arrival then bend onto the chord within the scale of the
+        # body beside each end (see _radial_run_m).
+        runs = ((_radial_run_m(idx, ctx.start.position_m), _radial_run_m(idx, ctx.end.position_m)) if tiny
+                else (math.inf, math.inf))
         start_w, end_w = ctx.start.position_m, ctx.end.position_m
         required = required_clearance_m(idx, ctx.clearance_factor, start_w, end_w)
         if ctx.rise and not smooth:
@@ -221,11 +242,11 @@ class Comfort(Curve):
         violations: list[Violation] = []
         lower, body = np.inf, -1
         for attempt in range(MAX_REPAIRS + 1):
-            if smooth or len(knots) == 2:
+            if smooth or (len(knots) == 2 and not tiny):
                 # Two knots: one Hermite piece, C2 trivially (no interior knot to bend through).
                 flown, owner = knots, np.arange(len(knots) - 1)
             else:
-                flown, owner = _graded(knots, ctx.node_delta_m, d_start, d_end)
+                flown, owner = _graded(knots, ctx.node_delta_m, d_start, d_end, runs)
             to_controls = make(flown)
             pts = TaggedPoints.build([(k[0], k[1]) for k in flown], ctx.node_delta_m)
             controls_w = to_controls(pts.in_frame(START)) + ctx.start.node_position_m
@@ -281,6 +302,37 @@ class Comfort(Curve):
         return (tag, off, height, False)
 
 
+def has_small_radial_end(ctx: CurveContext) -> bool:
+    """Whether a single flight (no waypoints) leaves or arrives radially at a node tiny against
+    the flight (local scale under ``RADIAL_GRADING_RATIO`` of the distance): then the
+    ``graded_small_ends`` variant differs from the plain construction."""
+    if ctx.waypoints:
+        return False
+    reach = float(np.linalg.norm(ctx.end.position_m - ctx.start.position_m))
+    for wp in (ctx.start, ctx.end):
+        off = float(np.linalg.norm(wp.offset_m))
+        if 0.0 < off < RADIAL_FACTOR * wp.node_radius_m and max(off, wp.node_radius_m) < RADIAL_GRADING_RATIO * reach:
+            return True
+    return False
+
+
+def _radial_run_m(idx: RelevantIndex, point_m: np.ndarray) -> float:
+    """How far (m) a radial leave from (arrival at) ``point_m`` runs before it bends onto the
+    chord: the distance to the centre of the body whose surface is nearest (inf with none).
+
+    Running farther (a sixth of a 1e12 m chord) bent the curve out in deep space, where the
+    perceived speed is high, and the far target's bearing swept the view at up to 50 deg/s;
+    bending within the body's own scale happens where the camera is slow and the far target's
+    bearing hardly moves.
+    """
+    if not len(idx):
+        return math.inf
+    i, _ = idx.nearest_surface(point_m)
+    if i < 0:
+        return math.inf
+    return float(np.linalg.norm(np.asarray(point_m, float) - idx.positions_m[i]))
+
+
 def _rise_knot(ctx: CurveContext, point_m: np.ndarray, required: np.ndarray) -> tuple[Knot, np.ndarray] | None:
     """(knot straight above ``point_m`` over the body whose surface is nearest, the outward
     normal there) when that body is within ``SAME_BODY_FACTOR`` radii; else None. The knot sits
@@ -300,6 +352,33 @@ def _rise_knot(ctx: CurveContext, point_m: np.ndarray, required: np.ndarray) -> 
     height = r + max(AVOID_HEIGHT_FACTOR * r + 2.0 * float(required[i]), surface_m)
     tag, off = ctx.local(c + n * height)
     return (tag, off, height, False), n
+
+
+def climb_away(idx: RelevantIndex, point_m: np.ndarray, d: np.ndarray) -> np.ndarray:
+    """``d`` (unit) from ``point_m`` turned to climb at least ``TURN_CLIMB_DEG`` above the horizon
+    of the body whose surface is nearest, when ``point_m`` lies within ``SAME_BODY_FACTOR`` of its
+    radii (azimuth kept). A leave direction that only grazes the body (it does not enter it, so
+    :func:`turn_away` keeps it) skimmed the surface: a probe 100 m over Titan left level, the
+    camera flew 25 km at 90 m, and the perceived distance of that skim took most of the flight,
+    leaving the climb a tenth of the time (the surface receding at 2.7 per s for 0.7 allowed)."""
+    d = np.asarray(d, float)
+    p = np.asarray(point_m, float)
+    if not len(idx):
+        return d
+    i, surface_m = idx.nearest_surface(p)
+    if i < 0 or surface_m <= 0.0:
+        return d
+    rel = p - idx.positions_m[i]
+    dist = float(np.linalg.norm(rel))
+    if dist >= SAME_BODY_FACTOR * float(idx.radii_m[i]):
+        return d
+    n = rel / dist
+    if float(np.dot(d, n)) >= math.sin(math.radians(TURN_CLIMB_DEG)):
+        return d
+    level = d - float(np.dot(d, n)) * n
+    if np.linalg.norm(level) < 1e-6:
+        level = any_perpendicular(n)
+    return normalize(normalize(level) + math.tan(math.radians(TURN_CLIMB_DEG)) * n)
 
 
 def turn_away(idx: RelevantIndex, point_m: np.ndarray, d: np.ndarray, reach_m: float, passes: int = 4) -> np.ndarray:

@@ -1,0 +1,60 @@
+"""Flights from probes a few metres across beside a planet or moon, found by the generated-flight
+run (bench/flight_properties.py, seed 14): each now meets every limit of its profile within the
+solve, and the camera stays outside the probe."""
+
+import sys
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "bench"))
+
+from flight_properties import Case, fly, probe_scene, start_state  # noqa: E402
+
+
+def unit(v):
+    v = np.asarray(v, float)
+    return tuple(float(x) for x in v / np.linalg.norm(v))
+
+
+def flown(scene, case):
+    sc = probe_scene(scene, case)
+    problems, path = fly(sc, start_state(case), case.target, case.profile)
+    return sc, problems, path
+
+
+def test_leaving_a_probe_does_not_pass_back_through_it(scene):
+    # A 3 m probe 770 m over Io, the camera 2.7 m off its surface, to Pluto: one cubic piece from
+    # the 5.7 m leave handle to the 6e12 m chord turned within metres and took the camera 0.8 m
+    # inside the probe (its surface distance changing at 270 per s for 0.8 allowed).
+    case = Case("Io", 0.000423, unit([0.321, 0.628, -0.709]), 3.03, unit([-0.479, 0.563, 0.673]), 5.705,
+                "Pluto", "hmd")
+    sc, problems, path = flown(scene, case)
+    assert problems == []
+    seg = path.segments[0]
+    t = np.linspace(0.0, 0.2 * seg.duration_s, 4001)
+    gap = np.linalg.norm(path.sample(t).position - sc.position("Probe"), axis=1)
+    assert gap.min() >= 0.999 * case.camera_m        # leaves straight out, never nearer the probe
+    assert not seg.comfort.get("capped", False)
+
+
+def test_a_grazing_leave_climbs_off_the_surface(scene):
+    # A 1.4 m probe 100 m over Titan, the camera leaving nearly level: it skimmed Titan at 90 m
+    # for 25 km, and the perceived distance of that skim took 90 % of the flight (the climb got
+    # the last tenth: 2.7 per s for 0.7 allowed, capped at 4 x). It now climbs at 15 degrees.
+    case = Case("Titan", 4.05e-05, unit([0.05, -0.621, 0.782]), 1.4, unit([-0.299, 0.741, 0.601]), 6.789,
+                "Ganymede", "dome-unidirectional")
+    _, problems, path = flown(scene, case)
+    assert problems == []
+    seg = path.segments[0]
+    assert seg.duration_s / seg.thesis_duration_s < 2.5     # measured 2.0
+
+
+def test_a_body_passed_on_the_way_slows_the_flight(scene):
+    # Ganymede -> Apollo 11 passes the Earth at 7,800 km: a dip in the perceived distance far
+    # narrower than the warp's grid there (1.6e8 m), so the surface rushed past at 0.86 per s
+    # for 0.7 allowed, at the 4 x cap. The grid is now fine around every close approach.
+    problems, path = fly(scene, "Ganymede", "Apollo11", "dome-unidirectional")
+    assert problems == []
+    seg = path.segments[0]
+    assert seg.duration_s / seg.thesis_duration_s < 2.0     # measured 1.70
