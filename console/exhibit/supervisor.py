@@ -108,6 +108,11 @@ class Supervisor:
         self.state_path = self.state_dir / "state.json"
         self.health_path = self.state_dir / "health.json"
         self.controls = controls
+        # Esc (the keyboard mapping's STOP) counts on its second press within 2 s of real time,
+        # as in play and rehearse: a reflex or a clicker's Esc does not end the show.
+        from domepilot.console.operator.escape import EscapeGuard
+
+        self.esc_guard = EscapeGuard(time.monotonic, _LogConfirm())
         self.notifier = notifier or SdNotifier(env={})
         self.health_every_s = health_every_s
         self.backoff = backoff or Backoff()
@@ -513,7 +518,7 @@ class Supervisor:
             return
         for n in notices:
             self._on_notice(n)
-        for c in commands:
+        for c in self.esc_guard.filter(commands):
             self.operator_command(c, now_s)
 
     def _on_notice(self, n: DeviceNotice) -> None:
@@ -633,3 +638,10 @@ class Supervisor:
         if self.on_health is not None:
             self.on_health(doc)
         self.notifier.status(self.status_line())
+
+
+class _LogConfirm:
+    """The Esc guard's ``confirm`` events as log lines (the supervisor has no event log)."""
+
+    def write(self, event: str, t_mono_s: float, **fields: Any) -> None:
+        log.info("%s (%s from %s)", fields.get("reason", event), fields.get("input"), fields.get("source"))
