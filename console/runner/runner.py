@@ -14,7 +14,11 @@ Motion rules:
   thread while the camera rested, or while a behaviour eased out after GO from the pose it
   would rest in (``plan_ahead``), when it was made from exactly this pose
   (:mod:`console.runner.ahead`); else it is planned at GO. The ``cue`` event says which
-  (``plan``: ``preflight``, ``ahead`` or ``go``). :meth:`ShowRunner.close` ends the worker.
+  (``plan``: a :class:`~console.runner.motion.PlanSource`, ``preflight``, ``ahead`` or ``go``).
+  :meth:`ShowRunner.close` ends the worker.
+- What moves the camera is one value (:mod:`console.runner.motion`): resting under a behaviour
+  (a timed stop counting in it), leaving for a requested flight (the behaviour easing out, or a
+  flight braking), or flying.
 - PAUSE eases the flight's speed factor to 0 over ``pause_ease_s`` (smootherstep: the
   deceleration peaks at 15/8 of the mean, no freeze, no jump); CONTINUE eases it back to 1 along
   the same path, which still ends exactly at its end state.
@@ -39,6 +43,16 @@ from domepilot.console.runner.ahead import PlanAhead
 from domepilot.console.runner.events import EventLog
 from domepilot.console.runner.frame import Frame
 from domepilot.console.runner.handover import PreflightPlans, StartTolerance
+from domepilot.console.runner.motion import (
+    Flight,
+    FlightKind,
+    FlightRequest,
+    Flying,
+    Leaving,
+    Motion,
+    PlanSource,
+    Resting,
+)
 from domepilot.console.runner.states import CHANGES, COMMANDS, Action, State
 from domepilot.console.show import planning
 from domepilot.console.show.model import Show, Until
@@ -61,17 +75,6 @@ class Outcome:
     action: Action | None = None
 
 
-class _Flight:
-    """A flight under way: the path, its traversal, the cue it flies to and where it goes."""
-
-    def __init__(self, path, cue: int, kind: str, t_built_s: float) -> None:
-        self.path = path
-        self.traversal = path.traversal()
-        self.cue = cue
-        self.kind = kind          # "cue", "back" (to a cue's target), "start" (BACK to the start)
-        self.t_built_s = t_built_s
-
-
 class ShowRunner:
     """Plays ``show`` in ``scene`` (default: the built-in scene at the show's time).
 
@@ -86,11 +89,7 @@ class ShowRunner:
     cue_index: int
     pose: Pose
     t_tdb_s: float
-    _behavior: Behavior | None
-    _flight: _Flight | None
-    _pending: tuple[int, str] | None
-    _stop_timed: bool
-    _stop_elapsed_s: float
+    _motion: Motion
 
     def __init__(self, show: Show, scene=None, profile: Any = None, *,
                  clock: Callable[[], float] = time.monotonic, events: EventLog | None = None,
@@ -131,7 +130,7 @@ class ShowRunner:
         self._still_view: tuple | None = None     # the camera at the previous tick (bytes, t)
         self._looked_ahead: tuple | None = None   # (cue, view) already provided for
         #: Flights begun by where their path came from: preflight, ahead, go.
-        self.plan_counts = {"preflight": 0, "ahead": 0, "go": 0}
+        self.plan_counts = {source.value: 0 for source in PlanSource}
         self._arrivals: dict[int, tuple[Pose, float]] = {}   # cue -> (pose, t_tdb_s) where it ended
         self.start_pose = start_pose(show, scene)
         self.start_t_tdb_s = scene.t_tdb_s
@@ -165,6 +164,11 @@ class ShowRunner:
         return None if self._flight is None else self._flight.path
 
     @property
+    def motion(self) -> Motion:
+        """What moves the camera now: :class:`Resting`, :class:`Leaving` or :class:`Flying`."""
+        return self._motion
+
+    @property
     def ahead(self) -> PlanAhead | None:
         """The plan-ahead worker (None without ``plan_ahead``, or once closed)."""
         return self._ahead
@@ -185,9 +189,11 @@ class ShowRunner:
     @property
     def stop_left_s(self) -> float | None:
         """Time left in a timed stop that is counting (s), or None (no stop, or one until GO)."""
-        if self._logical_state is not State.HOLDING or not self._stop_timed:
+        motion = self._motion
+        if self._logical_state is not State.HOLDING or not isinstance(motion, Resting) \
+                or motion.stop_elapsed_s is None:
             return None
-        return max(0.0, self.show.cues[self.cue_index].stop.duration_s - self._stop_elapsed_s)
+        return max(0.0, self.show.cues[self.cue_index].stop.duration_s - motion.stop_elapsed_s)
 
     def command(self, command: Command | CommandKind | str, *, source: str = "api",
                 input_name: str | None = None, t_mono_s: float | None = None) -> Outcome:
@@ -283,12 +289,15 @@ class ShowRunner:
         self._note_time_limit(now)
         self._try_begin_flight()
         counting = self._stop_timed
-        if self._flight is not None and self._flight.traversal.done and self._pending is None:
+        if isinstance(self._motion, Flying) and self._motion.flight.traversal.done:
             self._arrive()
         # A stop counts from the frame of arrival on (not the flight's last frame time).
-        if counting and self._stop_timed and self.state is State.HOLDING:
-            self._stop_elapsed_s += dt
-            if self._stop_elapsed_s >= self.show.cues[self.cue_index].stop.duration_s:
+        motion = self._motion
+        if counting and isinstance(motion, Resting) and motion.stop_elapsed_s is not None \
+                and self.state is State.HOLDING:
+            elapsed_s = motion.stop_elapsed_s + dt
+            self._motion = Resting(motion.behavior, elapsed_s)
+            if elapsed_s >= self.show.cues[self.cue_index].stop.duration_s:
                 self._stop_ended()
         if self._ahead is not None:
             self._look_ahead()
@@ -306,12 +315,7 @@ class ShowRunner:
         self._before_blackout: State | None = None
         self.pose = self.start_pose
         self.t_tdb_s = self.start_t_tdb_s
-        self._flight = None
-        self._pending = None
-        self._paused = False
-        self._stop_timed = False
-        self._stop_elapsed_s = 0.0
-        self._behavior = self._make_behavior("hold", {}, self.start_pose.anchor or "Earth")
+        self._motion = Resting(self._make_behavior("hold", {}, self.start_pose.anchor or "Earth"))
         if self._ahead is not None:
             self._ahead.discard()
         self._still_view = self._looked_ahead = None
@@ -342,12 +346,41 @@ class ShowRunner:
     def _logical_state(self) -> State:
         return self._before_blackout if self.state is State.BLACKOUT and self._before_blackout else self.state
 
+    @property
+    def _paused(self) -> bool:
+        """PAUSE holds the flight (or the one asked for) at rest, under a blackout too."""
+        return self._logical_state is State.PAUSED
+
+    @property
+    def _flight(self) -> Flight | None:
+        """The flight that moves the camera: under way, or braking for the one asked for."""
+        motion = self._motion
+        if isinstance(motion, Flying):
+            return motion.flight
+        if isinstance(motion, Leaving) and isinstance(motion.easing, Flight):
+            return motion.easing
+        return None
+
+    @property
+    def _behavior(self) -> Behavior | None:
+        """The behaviour that moves the camera: resting, or easing out for the flight asked for."""
+        motion = self._motion
+        if isinstance(motion, Resting):
+            return motion.behavior
+        if isinstance(motion, Leaving) and not isinstance(motion.easing, Flight):
+            return motion.easing
+        return None
+
+    @property
+    def _stop_timed(self) -> bool:
+        """A timed stop is counting."""
+        return isinstance(self._motion, Resting) and self._motion.stop_elapsed_s is not None
+
     # -- actions --------------------------------------------------------------------------------
 
     def _start_cue(self) -> str | None:
-        self._paused = False
         self._goto(State.FLYING, "go")
-        self._request_flight(self.cue_index, "cue")
+        self._request_flight(self.cue_index, FlightKind.CUE)
         return None
 
     def _next_cue(self) -> str | None:
@@ -356,32 +389,30 @@ class ShowRunner:
             self._goto(State.FINISHED, "go at the last cue")
             return None
         self.cue_index += 1
-        self._paused = False
         self._goto(State.FLYING, "go")
-        self._request_flight(self.cue_index, "cue")
+        self._request_flight(self.cue_index, FlightKind.CUE)
         return None
 
     def _pause(self) -> str | None:
-        self._paused = True
-        if self._flight is not None and self._pending is None:
-            self._flight.traversal.pause(self.show.pause_ease_s)
+        if isinstance(self._motion, Flying):
+            self._motion.flight.traversal.pause(self.show.pause_ease_s)
         self._goto(State.PAUSED, "pause")
         return None
 
     def _resume(self) -> str | None:
-        self._paused = False
-        if self._flight is not None and self._pending is None:
-            self._flight.traversal.resume(self.show.pause_ease_s)
+        if isinstance(self._motion, Flying):
+            self._motion.flight.traversal.resume(self.show.pause_ease_s)
         self._goto(State.FLYING, "continue")
         return None
 
     def _skip(self) -> str | None:
-        if self._pending is not None:
-            self._begin_flight(self._pending)
-        if self._flight is None:
+        if isinstance(self._motion, Leaving):
+            self._begin_flight()
+        if not isinstance(self._motion, Flying):
             return "no flight to skip"
-        tr = self._flight.traversal
-        tr.t_s = self._flight.path.duration
+        flight = self._motion.flight
+        tr = flight.traversal
+        tr.t_s = flight.path.duration
         self.pose = self._world_pose(tr.pose())
         self._arrive()
         return None
@@ -396,23 +427,22 @@ class ShowRunner:
             target = self.cue_index - 2
         else:   # holding at a cue, or finished at the last one
             target = self.cue_index - 1
-        self._paused = False
         if target < 0:
             self.cue_index = 0
             self._goto(State.FLYING, "back to the start")
-            self._request_flight(0, "start")
+            self._request_flight(0, FlightKind.START)
         else:
             self.cue_index = target
             self._goto(State.FLYING, f"back to cue {target}")
-            self._request_flight(target, "back")
+            self._request_flight(target, FlightKind.BACK)
         return None
 
     def _blackout_in(self) -> str | None:
         self._before_blackout = self.state
         self._goto(State.BLACKOUT, "blackout")
         self._ramp_fade(1.0)
-        if self._flight is not None and self._pending is None and not self._paused:
-            self._flight.traversal.pause(self.show.pause_ease_s)
+        if isinstance(self._motion, Flying) and not self._paused:
+            self._motion.flight.traversal.pause(self.show.pause_ease_s)
         return None
 
     def _blackout_out(self) -> str | None:
@@ -420,8 +450,8 @@ class ShowRunner:
         self._before_blackout = None
         self._goto(beneath, "blackout")
         self._ramp_fade(0.0)
-        if self._flight is not None and self._pending is None and not self._paused:
-            self._flight.traversal.resume(self.show.pause_ease_s)
+        if isinstance(self._motion, Flying) and not self._paused:
+            self._motion.flight.traversal.resume(self.show.pause_ease_s)
         return None
 
     def _reset(self) -> str | None:
@@ -434,24 +464,32 @@ class ShowRunner:
 
     # -- flights --------------------------------------------------------------------------------
 
-    def _request_flight(self, cue: int, kind: str) -> None:
+    def _request_flight(self, cue: int, kind: FlightKind) -> None:
         """Plan a flight once the camera is at rest: ease the behaviour out, or bring a flight
-        under way to rest first (BACK mid-flight)."""
-        self._pending = (cue, kind)
-        self._stop_timed = False
+        under way to rest first (BACK mid-flight). A request while leaving replaces the one
+        waiting (a timed stop no longer counts)."""
+        motion = self._motion
+        if isinstance(motion, Resting):
+            easing: Behavior | Flight = motion.behavior
+        elif isinstance(motion, Flying):
+            easing = motion.flight
+        else:
+            easing = motion.easing
+        self._motion = Leaving(FlightRequest(cue, kind), easing)
         self._release_behavior()
-        if self._flight is not None and not self._flight.traversal.done:
-            self._flight.traversal.pause(self.show.pause_ease_s)
+        if isinstance(easing, Flight) and not easing.traversal.done:
+            easing.traversal.pause(self.show.pause_ease_s)
         self._plan_for_rest(cue, kind)
         self._try_begin_flight()
 
-    def _plan_for_rest(self, index: int, kind: str) -> None:
+    def _plan_for_rest(self, index: int, kind: FlightKind) -> None:
         """While a released behaviour eases out (an orbit coming to rest), plan the flight from
         the pose it will rest in: the envelope's integral is fixed from the release on, so that
         pose is known now. The flight takes the plan only if the camera rests there exactly (a
         show whose time runs on moves the target meanwhile: then it is planned at GO)."""
         b = self._behavior
-        if self._ahead is None or kind != "cue" or b is None or b.at_rest or index >= len(self.show.cues):
+        if self._ahead is None or kind is not FlightKind.CUE or b is None or b.at_rest \
+                or index >= len(self.show.cues):
             return
         env = b.envelope
         if env.release_tau is None:
@@ -472,52 +510,58 @@ class ShowRunner:
             ahead.submit(index, cue, scene, pose, self.profile, self.show.curve)
 
     def _try_begin_flight(self) -> None:
-        if self._pending is None:
+        motion = self._motion
+        if not isinstance(motion, Leaving):
             return
-        if self._behavior is not None and not self._behavior.at_rest:
+        easing = motion.easing
+        if isinstance(easing, Flight):
+            if not easing.traversal.done and easing.traversal.speed_factor > 0.0:
+                return
+        elif not easing.at_rest:
             return
-        if self._flight is not None and not self._flight.traversal.done \
-                and self._flight.traversal.speed_factor > 0.0:
-            return
-        self._begin_flight(self._pending)
+        self._begin_flight()
 
-    def _begin_flight(self, pending: tuple[int, str]) -> None:
-        cue_index, kind = pending
-        self._pending = None
+    def _begin_flight(self) -> None:
+        motion = self._motion
+        assert isinstance(motion, Leaving)      # the callers checked
+        cue_index, kind = motion.request.cue, motion.request.kind
+        # The request is taken: should planning raise, the camera stays with what moved it.
+        easing = motion.easing
+        self._motion = Flying(easing) if isinstance(easing, Flight) else Resting(easing)
         scene = self._scene_at(self.t_tdb_s)
         cue = self.show.cues[cue_index]
-        if kind == "start":
+        if kind is FlightKind.START:
             cue = self._cue_to_pose(self.start_pose, self.start_pose.anchor or "Earth", self.start_t_tdb_s)
-        elif kind == "back" and cue_index in self._arrivals:
+        elif kind is FlightKind.BACK and cue_index in self._arrivals:
             # Back to the view the cue ended in (the default view would depend on the approach).
             pose, t_tdb_s = self._arrivals[cue_index]
             cue = self._cue_to_pose(pose, self._cue_targets[cue_index], t_tdb_s)
         path, source = self._plan(cue_index, kind, cue, scene)
-        self.plan_counts[source] += 1
-        self._behavior = None
-        self._flight = _Flight(path, cue_index, kind, scene.t_tdb_s)
+        self.plan_counts[source.value] += 1
+        flight = Flight(path, cue_index, kind, scene.t_tdb_s)
+        self._motion = Flying(flight)
         if self._paused or self.state is State.BLACKOUT:
-            self._flight.traversal.speed_factor = 0.0
-        self.events.write("cue", self._now_s, kind=kind, duration_s=round(path.duration, 6),
-                          length_m=path.length_m, plan=source, **self._where())
+            flight.traversal.speed_factor = 0.0
+        self.events.write("cue", self._now_s, kind=kind.value, duration_s=round(path.duration, 6),
+                          length_m=path.length_m, plan=source.value, **self._where())
 
-    def _plan(self, cue_index: int, kind: str, cue, scene) -> tuple[Any, str]:
+    def _plan(self, cue_index: int, kind: FlightKind, cue, scene) -> tuple[Any, PlanSource]:
         """The path of the flight beginning now from ``self.pose`` in ``scene``, and where it
-        came from (``preflight``, ``ahead`` or ``go``)."""
-        if kind == "cue" and self._plans is not None:
+        came from."""
+        if kind is FlightKind.CUE and self._plans is not None:
             flight = self._plans.find(cue_index, cue, self.show.curve, self.profile, self.pose, scene)
             if flight is not None:
                 if self._ahead is not None:
                     self._ahead.discard()
-                return flight.path, "preflight"
+                return flight.path, PlanSource.PREFLIGHT
         if self._ahead is not None:
             # A BACK flight is never planned ahead: take() finds no job for it and drops any.
-            flight = self._ahead.take(cue_index if kind == "cue" else -1, self.pose, scene.t_tdb_s)
+            flight = self._ahead.take(cue_index if kind is FlightKind.CUE else -1, self.pose, scene.t_tdb_s)
             if flight is not None:
-                return flight.path, "ahead"
+                return flight.path, PlanSource.AHEAD
         path = planning.plan_flight(cue, scene, self.pose, self.profile, self.show.curve,
-                                    last_only=kind != "cue").path
-        return path, "go"
+                                    last_only=kind is not FlightKind.CUE).path
+        return path, PlanSource.GO
 
     def _look_ahead(self) -> None:
         """While the camera rests where it rested at the previous tick, in standby or a stop,
@@ -526,7 +570,7 @@ class ShowRunner:
         view = (np.asarray(pose.position).tobytes(), pose.rotation.as_quat(canonical=False).tobytes(),
                 pose.anchor, self.t_tdb_s)
         still, self._still_view = view == self._still_view, view
-        if not still or self._flight is not None or self._pending is not None or self._behavior is None:
+        if not still or not isinstance(self._motion, Resting):
             return
         state = self._logical_state
         if state is State.STANDBY:
@@ -551,33 +595,33 @@ class ShowRunner:
                    StopSpec())
 
     def _arrive(self) -> None:
-        flight, self._flight = self._flight, None
-        if flight is None:
-            return
-        self._paused = False
+        motion = self._motion
+        assert isinstance(motion, Flying)       # the callers checked
+        flight = motion.flight
         cue = self.show.cues[flight.cue]
-        self.events.write("arrived", self._now_s, kind=flight.kind, **self._where())
-        if flight.kind == "start":
-            self._behavior = self._make_behavior("hold", {}, self.start_pose.anchor or "Earth")
+        self.events.write("arrived", self._now_s, kind=flight.kind.value, **self._where())
+        if flight.kind is FlightKind.START:
+            self._motion = Resting(self._make_behavior("hold", {}, self.start_pose.anchor or "Earth"))
             self.cue_index = 0
             self._goto(State.STANDBY, "back at the start")
             return
         target = self._cue_targets[flight.cue]
-        if flight.kind == "cue":
+        if flight.kind is FlightKind.CUE:
             self._arrivals[flight.cue] = (self.pose, self.t_tdb_s)
         stop = cue.stop
-        if flight.kind == "cue" and stop.until is Until.DURATION and stop.duration_s == 0.0:
-            self._behavior = self._make_behavior("hold", {}, target)
+        if flight.kind is FlightKind.CUE and stop.until is Until.DURATION and stop.duration_s == 0.0:
+            self._motion = Resting(self._make_behavior("hold", {}, target))
             self._stop_ended()
             return
-        self._behavior = self._make_behavior(stop.behavior, stop.params, target)
-        self._stop_timed = flight.kind == "cue" and stop.until is Until.DURATION
-        self._stop_elapsed_s = 0.0
+        timed = flight.kind is FlightKind.CUE and stop.until is Until.DURATION
+        self._motion = Resting(self._make_behavior(stop.behavior, stop.params, target), 0.0 if timed else None)
         self._goto(State.HOLDING, "arrived")
 
     def _stop_ended(self) -> None:
         cue = self.show.cues[self.cue_index]
-        self._stop_timed = False
+        motion = self._motion
+        assert isinstance(motion, Resting)      # a stop ends at rest
+        self._motion = Resting(motion.behavior)
         self.events.write("stop-ended", self._now_s, **self._where())
         last = self.cue_index >= len(self.show.cues) - 1
         if last:
@@ -586,7 +630,7 @@ class ShowRunner:
         elif cue.auto_follow:
             self.cue_index += 1
             self._goto(State.FLYING, "auto-follow")
-            self._request_flight(self.cue_index, "cue")
+            self._request_flight(self.cue_index, FlightKind.CUE)
         else:
             self._release_behavior()
             self.cue_index += 1
