@@ -94,7 +94,8 @@ def play_loop(runner, stream, clock, *, fps: float, virtual: bool, events=None,
     started = clock()
     if not virtual and pacer is None:
         pacer = LivePacer(fps, clock=clock, events=events,
-                          vsync=bool(getattr(output, "vsync", False)))
+                          vsync=bool(getattr(output, "vsync", False)),
+                          quality=getattr(output, "quality", None))
     frame_no = 0
 
     def result(status: int, frame) -> PlaybackResult:

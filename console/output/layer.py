@@ -41,6 +41,9 @@ class _Slot:
 #: An output that has worked this long after a reopen starts its next backoff from the beginning.
 HEALTHY_S = 30.0
 
+#: ``draw`` drew the frame straight into the window's framebuffer: ``present`` swaps it.
+_IN_WINDOW = object()
+
 
 class OutputLayer:
     """Every output of a run. ``settings``: engine.render.RenderSettings of the frames.
@@ -55,7 +58,7 @@ class OutputLayer:
                  title: str = "domepilot", vsync: bool = True, folder_format: str = "png",
                  workers: int = 2, first_index: int = 0, backoff_initial_s: float = 0.5,
                  backoff_max_s: float = 10.0, window_factory: Callable[..., Any] | None = None,
-                 strict: bool = False) -> None:
+                 strict: bool = False, adaptive_quality: bool = True) -> None:
         self.settings = settings
         self.fps = float(fps)
         self.events = events
@@ -82,6 +85,14 @@ class OutputLayer:
         self.frames = 0
         self.gl_renderer = ""
         self.opened = False
+        # Adaptive quality (console/output/quality.py) only where the window is the only output:
+        # files and streams keep the frames of `render`. A pacer feeds it (real time only).
+        self.quality: Any = None
+        if (adaptive_quality and not strict and specs
+                and all(s.kind == "window" for s in specs)):
+            from domepilot.console.output.quality import QualityGovernor
+
+            self.quality = QualityGovernor(self.fps, on_change=self._quality_changed)
 
     # -- set-up ---------------------------------------------------------------------------------
 
@@ -188,6 +199,19 @@ class OutputLayer:
                     self._log("reopen_failed", slot.spec, reason=str(exc),
                               retry_in_s=round(slot.delay_s, 3))
 
+    def _quality_changed(self, quality: float, previous: float, reason: str, busy_ms: float) -> None:
+        slot = next((s for s in self._slots if s.spec.kind == "window"), None)
+        if slot is not None:
+            self._log("quality", slot.spec, quality=quality, previous=previous, reason=reason,
+                      busy_ms=round(busy_ms, 2), face_px=self._face_px_at(quality))
+
+    def _face_px_at(self, quality: float) -> int:
+        from domepilot.engine.render import Renderer
+
+        probe = Renderer(self.settings)     # no GL: only the face size arithmetic
+        probe._quality = quality
+        return int(probe.face_px)
+
     def _log(self, status: str, spec: OutputSpec, **fields: Any) -> None:
         if self.events is not None:
             self.events.write("output", self.clock(), output=spec.label, status=status, **fields)
@@ -251,6 +275,14 @@ class OutputLayer:
         if renderer is None:
             return
         try:
+            if self.quality is not None and renderer.quality != self.quality.quality:
+                renderer.set_quality(self.quality.quality)
+            origin = self._window_origin(renderer)
+            if origin is not None:
+                # Straight into the window's framebuffer: no copy (present() only swaps).
+                renderer.draw_into(view, self._renderer_ctx.screen, origin)
+                self._drawn, self._drawn_ctx = _IN_WINDOW, self._renderer_ctx
+                return
             self._drawn = renderer.draw(view)
             self._drawn_ctx = self._renderer_ctx
         except Exception as exc:  # noqa: BLE001 - a GL failure is a fault of the output, not the show
@@ -293,6 +325,17 @@ class OutputLayer:
             self._image[...] = image
             self._have_image = True
 
+    def _window_origin(self, renderer: Any) -> tuple[int, int] | None:
+        """Where the frame goes when it can be drawn straight into the window (its renderer
+        lives there, no file or stream wants it read back, the window shows it pixel for
+        pixel, a cube-map projection), else None."""
+        window = self.window
+        if (window is None or self._renderer_ctx is not window.ctx or not renderer.draws_into_windows
+                or any(s.part is not None for s in self._slots if s.spec.kind != "window")):
+            return None
+        draw_origin = getattr(window, "draw_origin", None)   # a test's stand-in window may lack it
+        return None if draw_origin is None else draw_origin(self.image_px)
+
     def _release_failed_headless(self, exc: BaseException) -> None:
         self._abandon_renderer()
         if self.events is not None:
@@ -306,8 +349,11 @@ class OutputLayer:
                 continue
             try:
                 if slot.spec.kind == "window":
-                    fbo = self._drawn if self._drawn_ctx is slot.part.ctx else None
-                    slot.part.present(fbo, self.image_px)
+                    if self._drawn is _IN_WINDOW and self._drawn_ctx is slot.part.ctx:
+                        slot.part.swap()
+                    else:
+                        fbo = self._drawn if self._drawn_ctx is slot.part.ctx else None
+                        slot.part.present(fbo, self.image_px)
                 else:
                     slot.part.write(self._index, self._frame_image())
             except Exception as exc:  # noqa: BLE001 - any output failure: log, close, reopen later
@@ -410,6 +456,11 @@ class RunnerOutput:
     def vsync(self) -> bool:
         window = self.layer.window
         return bool(window is not None and window.vsync)
+
+    @property
+    def quality(self) -> Any:
+        """The layer's adaptive-quality governor (None where it has none), for the pacer."""
+        return self.layer.quality
 
     def draw(self, index: int, frame: Any) -> None:
         self._index = index

@@ -6,7 +6,9 @@ frame's measured render time ahead), and the runner is ticked for that instant, 
 clock follows the wall clock. When the machine falls behind, the slots it cannot make are
 skipped: frames are dropped, never time. A frame shown more than ``late_tolerance_s`` after
 its slot is late. Drops and late frames are counted and logged as ``frames`` events (at most
-one per ``report_every_s``) with how late the worst one was.
+one per ``report_every_s``) with how late the worst one was. Without vsync the present (the
+swap) is started its measured duration before the instant; ``quality`` (a
+console.output.quality.QualityGovernor) hears of every frame's timing.
 """
 
 from __future__ import annotations
@@ -15,6 +17,7 @@ import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import Any
 
 
 @dataclass
@@ -43,7 +46,7 @@ class LivePacer:
     def __init__(self, fps: float, *, clock: Callable[[], float] = time.monotonic,
                  sleep: Callable[[float], None] = time.sleep, events=None,
                  late_tolerance_s: float | None = None, report_every_s: float = 1.0,
-                 vsync: bool = False) -> None:
+                 vsync: bool = False, quality: Any = None) -> None:
         self.dt_s = 1.0 / float(fps)
         self.clock = clock
         self.sleep = sleep
@@ -51,11 +54,15 @@ class LivePacer:
         self.late_tolerance_s = 0.5 * self.dt_s if late_tolerance_s is None else late_tolerance_s
         self.report_every_s = report_every_s
         self.vsync = vsync
+        self.quality = quality          # a console.output.quality.QualityGovernor, or None
         self.start_s = clock()
         self.stats = PacingStats()
         self._slot = -1                 # the slot of the frame being made
+        self._skipped = 0               # slots skipped before it
         self._work_s = 0.0              # estimated time from next_instant() to frame ready
+        self._present_s = 0.0           # estimated time the present (swap) takes, without vsync
         self._ready_at_s: float | None = None
+        self._waited_at_s: float | None = None
         self._picked_at_s = 0.0
         self._last_shown_s: float | None = None
         self._report = {"late": 0, "dropped": 0, "max_late_s": 0.0}
@@ -68,23 +75,28 @@ class LivePacer:
         """The instant (clock s) the next frame will be shown at: the next slot it can make."""
         now = self.clock()
         self._picked_at_s = now
-        earliest = now + self._work_s
+        earliest = now + self._work_s + (0.0 if self.vsync else self._present_s)
         slot = max(self._slot + 1, math.ceil((earliest - self.start_s) / self.dt_s - 1e-9))
         skipped = slot - self._slot - 1
+        self._skipped = 0
         if skipped > 0 and self._slot >= 0:
             self.stats.dropped += skipped
             self._report["dropped"] += skipped
+            self._skipped = skipped
         self._slot = slot
         return self.instant(slot)
 
     def wait_until(self, instant_s: float) -> None:
-        """Sleep until ``instant_s`` (with vsync: until half a frame before it; the swap then
-        waits for the display's refresh)."""
+        """Sleep until the frame for ``instant_s`` is to be presented: with vsync half a frame
+        before it (the swap then waits for the display's refresh); without, the present's
+        measured duration before it (a software rasteriser finishes the frame and copies it to
+        the X server in the swap), so that the frame is on the screen at its instant."""
         self._ready_at_s = self.clock()
-        target = instant_s - (0.5 * self.dt_s if self.vsync else 0.0)
-        wait = target - self.clock()
+        target = instant_s - (0.5 * self.dt_s if self.vsync else self._present_s)
+        wait = target - self._ready_at_s
         if wait > 0:
             self.sleep(wait)
+        self._waited_at_s = self.clock()
 
     def shown(self, instant_s: float) -> float:
         """Record that the frame for ``instant_s`` is on screen now; returns how late (s, >= 0)."""
@@ -94,9 +106,16 @@ class LivePacer:
         # frames; the first frame (shaders compiled, buffers made) is left out of it.
         ready = self._ready_at_s if self._ready_at_s is not None else now
         cost = max(0.0, ready - self._picked_at_s)
+        present = max(0.0, now - (self._waited_at_s if self._waited_at_s is not None else now))
+        if self.quality is not None and self.stats.shown > 0:
+            self.quality.frame(now, late_s > self.late_tolerance_s, self._skipped, cost + present)
         if self.stats.shown > 0:
-            self._work_s = cost if self.stats.shown == 1 else 0.7 * self._work_s + 0.3 * cost
-        self._ready_at_s = None
+            first = self.stats.shown == 1
+            self._work_s = cost if first else 0.7 * self._work_s + 0.3 * cost
+            # Capped at half a frame: a stall in one swap must not make the next frames early.
+            present = min(present, 0.5 * self.dt_s)
+            self._present_s = present if first else 0.7 * self._present_s + 0.3 * present
+        self._ready_at_s = self._waited_at_s = None
         self.stats.shown += 1
         if self._last_shown_s is not None and len(self.stats.frame_times_s) < self.KEEP_INTERVALS:
             self.stats.frame_times_s.append(now - self._last_shown_s)

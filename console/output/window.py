@@ -1,9 +1,16 @@
 """The live window (pygame / SDL2 with an OpenGL 3.3 core context that moderngl adopts).
 
-The renderer draws into this window's GL context and the frame reaches the window's default
-framebuffer by ``glBlitFramebuffer`` on the GPU (flipped: the renderer's row 0 is the image's
-top row, the default framebuffer's row 0 its bottom): no read-back to the CPU. pygame is
-imported here only, when a window opens; SDL allows one window of this kind per process.
+The renderer draws into this window's GL context. A fisheye or equirectangular frame shown
+pixel for pixel is drawn straight into the window's default framebuffer (``draw_origin`` says
+where; ``swap`` shows it); otherwise the frame reaches it by ``glBlitFramebuffer`` on the GPU
+(``present``; flipped: the renderer's row 0 is the image's top row, the default framebuffer's
+row 0 its bottom). No read-back to the CPU either way. pygame is imported here only, when a
+window opens; SDL allows one window of this kind per process.
+
+Vsync: SDL is asked for a swap interval of 1. Mesa's software rasteriser (llvmpipe) on X11
+accepts it but its swap copies the frame to the X server at once, without waiting for a
+refresh (under Xvfb a swap returns at once with either interval), so ``vsync`` is
+True only where the driver accepted the interval and the renderer is not a software one.
 
 Faults raise :class:`WindowLost` (closed by the operator or the window manager, the display
 gone, the GL context lost); the output layer closes the window and opens a new one later.
@@ -109,6 +116,7 @@ class LiveWindow:
         self.size_px: tuple[int, int] = (0, 0)
         self.screen_px: tuple[int, int] | None = None
         self.vsync = False
+        self.software = False
         self.gl_renderer = ""
         self._blit: Any = None
         self._bind: Any = None
@@ -147,7 +155,7 @@ class LiveWindow:
                 pg.display.set_mode(size, flags, display=screen if self.spec.fullscreen else 0,
                                     vsync=1 if self.want_vsync else 0)
             # pygame warns (and goes on without it) where the driver offers no vsync.
-            self.vsync = self.want_vsync and not any("vsync" in str(w.message) for w in caught)
+            accepted = self.want_vsync and not any("vsync" in str(w.message) for w in caught)
             pg.display.set_caption(self.title)
             pg.mouse.set_visible(not self.spec.fullscreen)
             import moderngl
@@ -166,6 +174,11 @@ class LiveWindow:
                              f"{display})") from None
         self.size_px = tuple(pg.display.get_window_size())
         self.gl_renderer = str(self.ctx.info["GL_RENDERER"])
+        from domepilot.engine.render.context import is_software_renderer
+
+        # A software rasteriser's swap never waits for a refresh (see the module's docstring).
+        self.software = is_software_renderer(self.gl_renderer)
+        self.vsync = accepted and not self.software
         from domepilot.engine.render.context import gl_function
 
         self._bind = gl_function(self.ctx, "glBindFramebuffer", None, ctypes.c_uint, ctypes.c_uint)
@@ -212,6 +225,34 @@ class LiveWindow:
     def draw_overlay(self) -> None:
         """Drawn over the window after the picture, before the swap, in the window's context
         (rehearse's status panel); nothing here."""
+
+    def draw_origin(self, image_px: tuple[int, int]) -> tuple[int, int] | None:
+        """Where an image of ``image_px`` drawn straight into the window's framebuffer goes:
+        its bottom-left corner (x, y) when it is shown pixel for pixel, None when it must be
+        scaled (then it is drawn into a framebuffer and ``present`` blits it)."""
+        if self.ctx is None:
+            raise WindowLost(f"{self.spec.label}: the window is closed")
+        x, y, w, h = self.picture_rect(image_px)
+        return (x, y) if (w, h) == tuple(image_px) else None
+
+    def swap(self) -> None:
+        """Show what was drawn straight into the window's framebuffer (``draw_origin``)."""
+        if self.ctx is None:
+            raise WindowLost(f"{self.spec.label}: the window is closed")
+        try:
+            with self.ctx:
+                screen = self.ctx.screen
+                screen.viewport = (0, 0, *self.size_px)     # the picture's viewport was set
+                screen.use()
+                self.draw_overlay()
+                error = self.ctx.error
+                if error != "GL_NO_ERROR":
+                    raise WindowLost(f"{self.spec.label}: OpenGL error {error} (context lost?)")
+                self.pg.display.flip()
+        except WindowLost:
+            raise
+        except Exception as exc:  # noqa: BLE001 - pygame.error: the display went away
+            raise WindowLost(f"{self.spec.label}: {exc}") from None
 
     def poll(self) -> list[str]:
         """Handle the window's events; raise WindowLost when it was closed. Returns key names

@@ -155,6 +155,16 @@ def open_context(backend: str = "auto") -> Any:
     )
 
 
+# GL_RENDERER names of Mesa's software rasterisers (no GPU).
+_SOFTWARE_RENDERERS = ("llvmpipe", "softpipe", "swrast", "software rasterizer")
+
+
+def is_software_renderer(gl_renderer: str) -> bool:
+    """Whether ``gl_renderer`` (GL_RENDERER) is a software rasteriser rather than a GPU."""
+    name = gl_renderer.lower()
+    return any(s in name for s in _SOFTWARE_RENDERERS)
+
+
 def backend_name(ctx: Any) -> str:
     """``"egl"``, ``"osmesa"`` or ``"external"`` for a context made elsewhere."""
     extra = getattr(ctx, "extra", None)

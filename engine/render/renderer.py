@@ -22,6 +22,7 @@ from domepilot.engine.render.overlay import check_fade, debug_markers, debug_seg
 from domepilot.engine.render.programs import set_uniform
 from domepilot.engine.render.projections import (
     cube_frame,
+    default_face_px,
     dome_basis,
     face_eye_matrix,
     image_polygon,
@@ -35,6 +36,7 @@ LOG2_NEAR = math.log2(1e-2)
 LOG2_FAR = math.log2(1e27)
 STAR_LOG2_DIST = 200.0            # stars: at "infinity", clamped to the far plane
 MARKER_DEPTH_BIAS = 2e-4          # markers on a surface win against the surface (about 1 %)
+_DIRS_UNIT = 5                    # texture unit of the final pass's direction table
 
 
 def _mat3(m: np.ndarray) -> tuple[float, ...]:
@@ -58,15 +60,24 @@ def set_projector_uniforms(prog: Any, settings: RenderSettings) -> None:
 class Renderer:
     """Draws frames for one :class:`RenderSettings`. ``ctx``: a moderngl context or None (own one).
 
+    ``direction_table``: the fisheye / equirectangular final pass reads each pixel's direction
+    from a float table (16 bytes a pixel) worked out once by the same shader code, instead of
+    working it out every frame; None: on a software rasteriser (llvmpipe), where the per-pixel
+    trigonometry is the largest cost of a frame, not on a GPU. The same pixels either way.
+
     The GL objects are created on the first :meth:`render`; call :meth:`release` (or use the
     renderer as a context manager) to free them.
     """
 
-    def __init__(self, settings: RenderSettings | None = None, ctx: Any = None) -> None:
+    def __init__(self, settings: RenderSettings | None = None, ctx: Any = None,
+                 direction_table: bool | None = None) -> None:
         self.settings = settings or RenderSettings()
+        self._direction_table = direction_table
         self._ctx = ctx
         self._own_ctx = ctx is None
         self._ready = False
+        self._quality = 1.0
+        self._cube_px = 0
 
     # -- set-up ---------------------------------------------------------------------------------
 
@@ -90,7 +101,7 @@ class Renderer:
             return
         import moderngl
 
-        from domepilot.engine.render.cubemap import GL_TEXTURE_CUBE_MAP_SEAMLESS, CubeTarget
+        from domepilot.engine.render.cubemap import GL_TEXTURE_CUBE_MAP_SEAMLESS
         from domepilot.engine.render.deepsky import GalaxyLayer
         from domepilot.engine.render.markers import LineLayer, PointLayer, SpriteLayer
         from domepilot.engine.render.programs import program
@@ -125,16 +136,12 @@ class Renderer:
             self._fade_vao = ctx.vertex_array(self._fade_prog, [(self._quad, "2f", "in_corner")])
             self._cube = None
         else:
-            self._cube = CubeTarget(ctx, s.face_px)
             ctx.enable_direct(GL_TEXTURE_CUBE_MAP_SEAMLESS)
-            self._faces = needed_faces(s.projection, s.fov_deg, s.tilt_deg, s.face_px)
-            for face, box in self._faces:
-                self._cube.faces[face].scissor = box
+            self._make_cube(self.face_px)
             q = cube_frame(s.projection, s.tilt_deg)
             self._cube_to_cam = q
             fisheye = s.projection == "fisheye"
-            self._final = program(ctx, "image.vert", "final.frag", (), ("projector.glsl",),
-                                  ("FISHEYE",) if fisheye else ("EQUIRECT",))
+            mode = "FISHEYE" if fisheye else "EQUIRECT"
             # The fisheye's pass covers only its circle (a polygon around it): on a software
             # rasteriser the pixels outside it (a fifth of a domemaster) cost nothing but a clear.
             width, height = s.output_size
@@ -143,13 +150,91 @@ class Renderer:
             self._final_mode = moderngl.TRIANGLE_FAN if fisheye else moderngl.TRIANGLE_STRIP
             self._final_vertices = len(outline) // 2
             self._final_buf = ctx.buffer(outline.tobytes())
-            self._final_vao = ctx.vertex_array(self._final, [(self._final_buf, "2f", "in_corner")])
-            set_uniform(self._final, "u_half_fov", math.radians(s.fov_deg / 2.0))
-            set_uniform(self._final, "u_dome_to_cube", _mat3(q.T @ dome_basis(s.tilt_deg)))
-            set_uniform(self._final, "u_cam_to_cube", _mat3(q.T))
-            self._final["u_cube"].value = 0
-            set_projector_uniforms(self._final, s)
+            self._dirs = None
+            if self._use_table():
+                # Each pixel's direction, worked out once by the same shader code (docs/rendering.md).
+                self._dirs = ctx.texture((width, height), 4, dtype="f4")
+                self._dirs.filter = (moderngl.NEAREST, moderngl.NEAREST)
+                prog, vao = self._final_program(q, (mode, "DIRECTIONS"))
+                table = ctx.framebuffer(color_attachments=[self._dirs])
+                table.use()
+                table.clear(0.0, 0.0, 0.0, 0.0)
+                set_uniform(prog, "u_origin", (0.0, 0.0))
+                set_uniform(prog, "u_ydir", 1.0)
+                vao.render(self._final_mode, vertices=self._final_vertices)
+                table.release()
+                vao.release()
+                prog.release()
+                self._final, self._final_vao = self._final_program(q, (mode, "FROM_TABLE"))
+                set_uniform(self._final, "u_dirs", _DIRS_UNIT)
+            else:
+                self._final, self._final_vao = self._final_program(q, (mode,))
         self._ready = True
+
+    def _use_table(self) -> bool:
+        if self._direction_table is not None:
+            return self._direction_table
+        from domepilot.engine.render.context import is_software_renderer
+
+        return is_software_renderer(str(self.ctx.info["GL_RENDERER"]))
+
+    @property
+    def direction_table(self) -> bool:
+        """Whether the final pass reads each pixel's direction from a table made once (on a
+        software rasteriser, see :class:`Renderer`) instead of working it out per frame."""
+        self._setup()
+        return self._dirs is not None
+
+    def _final_program(self, q: np.ndarray, defines: tuple[str, ...]) -> tuple[Any, Any]:
+        from domepilot.engine.render.programs import program
+
+        s = self.settings
+        prog = program(self.ctx, "image.vert", "final.frag", (), ("projector.glsl",), defines)
+        vao = self.ctx.vertex_array(prog, [(self._final_buf, "2f", "in_corner")])
+        set_uniform(prog, "u_half_fov", math.radians(s.fov_deg / 2.0))
+        set_uniform(prog, "u_dome_to_cube", _mat3(q.T @ dome_basis(s.tilt_deg)))
+        set_uniform(prog, "u_cam_to_cube", _mat3(q.T))
+        set_uniform(prog, "u_cube", 0)
+        set_projector_uniforms(prog, s)
+        return prog, vao
+
+    def _make_cube(self, face_px: int) -> None:
+        from domepilot.engine.render.cubemap import CubeTarget
+
+        s = self.settings
+        self._cube = CubeTarget(self.ctx, face_px)
+        self._cube_px = face_px
+        self._faces = needed_faces(s.projection, s.fov_deg, s.tilt_deg, face_px)
+        for face, box in self._faces:
+            self._cube.faces[face].scissor = box
+
+    @property
+    def quality(self) -> float:
+        """The cube faces' resolution as a share of the settings' own (1.0 unless lowered)."""
+        return self._quality
+
+    @property
+    def face_px(self) -> int:
+        """The cube face resolution drawn now: the settings' ``face_px`` at quality 1.0."""
+        s = self.settings
+        if self._quality == 1.0:
+            return s.face_px
+        if s.cube_px is not None:
+            return max(16, round(s.cube_px * self._quality / 16.0) * 16)
+        return default_face_px(s.projection, s.size_px, s.width_px, s.fov_deg,
+                               s.cube_quality * self._quality)
+
+    def set_quality(self, quality: float) -> None:
+        """Draw the cube faces at ``quality`` (0.1..1) times the settings' resolution from the
+        next frame on (a live window lowers it while frames run late; see console/output).
+        At 1.0 the frames are exactly those of the settings; below, they are softer."""
+        if not (0.1 <= quality <= 1.0):
+            raise RenderError(f"quality must be within 0.1..1, got {quality!r}")
+        self._quality = float(quality)
+        if self._ready and self._cube is not None and self.face_px != self._cube_px:
+            with self.ctx:
+                self._cube.release()
+                self._make_cube(self.face_px)
 
     # -- frame ----------------------------------------------------------------------------------
 
@@ -231,6 +316,10 @@ class Renderer:
             raise RenderError("frame view: camera_position_m must be a finite (3,) vector and "
                               "camera_rotation a 3x3 matrix")
         self._upload(view, cam)
+        # The faces' resolution drawn now over the settings' own (exactly 1.0 at quality 1).
+        face_share = self._cube_px / self.settings.face_px if self._cube is not None else 1.0
+        for prog in (self._stars.prog, self._markers.prog):
+            set_uniform(prog, "u_quality", face_share)
         fade = check_fade(view.fade)
         if self._cube is None:
             world_to_eye = rot.T
@@ -241,7 +330,7 @@ class Renderer:
                 self._blend_fade(fade)
         else:
             world_to_cam = rot.T
-            scale = s.face_px * self.pixel_rad / 2.0   # output px -> face px at face centres
+            scale = self._cube_px * self.pixel_rad / 2.0   # output px -> face px at face centres
             for face, _ in self._faces:
                 m = face_eye_matrix(face) @ self._cube_to_cam.T @ world_to_cam
                 self._draw_scene(self._cube.faces[face], m, (1.0, 1.0), scale)
@@ -353,6 +442,8 @@ class Renderer:
         self.ctx.viewport = (x, y, w, h)
         self.ctx.disable(moderngl.DEPTH_TEST | moderngl.BLEND)
         self._cube.texture.use(0)
+        if self._dirs is not None:
+            self._dirs.use(_DIRS_UNIT)
         set_uniform(self._final, "u_origin", (float(x), float(y + h) if ydir < 0 else 0.0))
         set_uniform(self._final, "u_ydir", ydir)
         self._final["u_fade"].value = fade
@@ -387,6 +478,8 @@ class Renderer:
                 self._final_vao.release()
                 self._final_buf.release()
                 self._final.release()
+                if self._dirs is not None:
+                    self._dirs.release()
             else:
                 self._fade_vao.release()
                 self._fade_prog.release()

@@ -103,14 +103,18 @@ class Log:
         self.records.append((event, t, fields))
 
 
-def _run(pacer: LivePacer, clock: FakeClock, costs_s: list[float]) -> list[float]:
+def _run(pacer: LivePacer, clock: FakeClock, costs_s: list[float], present_s: float = 0.0,
+         shown_at: list[float] | None = None) -> list[float]:
     instants = []
     for cost in costs_s:
         instant = pacer.next_instant()
         clock.now += cost                      # the frame's work
         pacer.wait_until(instant)
+        clock.now += present_s                 # the swap (a software rasteriser finishes there)
         pacer.shown(instant)
         instants.append(instant)
+        if shown_at is not None:
+            shown_at.append(clock.now)
     return instants
 
 
@@ -124,6 +128,22 @@ def test_pacer_on_time_frames_land_on_their_slots():
     assert abs(clock.now - (100.0 + 89 / 30)) < 1e-9     # the show clock is the wall clock
     # Frame to frame 1/30 s on the screen (the first frame, at once, is shown after its work).
     assert all(abs(t - 1 / 30) < 1e-9 for t in pacer.stats.frame_times_s[1:])
+
+
+def test_pacer_starts_the_present_early_by_its_measured_duration_without_vsync():
+    clock, log = FakeClock(), Log()
+    pacer = LivePacer(30.0, clock=clock, sleep=clock.sleep, events=log)
+    shown: list[float] = []
+    instants = _run(pacer, clock, [0.01] * 90, present_s=0.014, shown_at=shown)
+    # Once the estimate has settled the frame is on the screen at its instant, not a swap later.
+    assert all(abs(t - i) < 1e-3 for t, i in zip(shown[20:], instants[20:]))
+    assert pacer.stats.late <= 1 and pacer.stats.dropped <= 1    # the first, before any estimate
+    # With vsync the swap's wait is the display's: the frame is held half a frame before it.
+    clock = FakeClock()
+    synced = LivePacer(30.0, clock=clock, sleep=clock.sleep, vsync=True)
+    held: list[float] = []
+    instants = _run(synced, clock, [0.01] * 30, present_s=0.0, shown_at=held)
+    assert all(abs((i - t) - 0.5 / 30) < 1e-9 for t, i in zip(held[5:], instants[5:]))
 
 
 def test_pacer_drops_frames_not_time_when_the_machine_is_slow():

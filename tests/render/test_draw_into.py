@@ -73,3 +73,36 @@ def test_the_fisheye_polygon_holds_every_pixel_centre_of_its_circle():
         # ... and it is not much more than the circle (the pass saves the corners).
         area = 0.5 * abs(np.dot(fan[1:-1, 0], fan[2:, 1]) - np.dot(fan[2:, 0], fan[1:-1, 1]))
         assert area < np.pi * (r + 1.1) ** 2 * 1.002
+
+
+def test_a_lower_quality_draws_smaller_cube_faces_and_1_0_gives_the_same_frames_again(gl_ctx):
+    from domepilot.engine.errors import RenderError
+    from domepilot.engine.render import Renderer
+
+    settings = RenderSettings(size_px=320, tilt_deg=25.0)
+    view = _view()
+    with Renderer(settings, ctx=gl_ctx) as renderer:
+        full = renderer.render(view).copy()
+        assert renderer.face_px == settings.face_px and renderer.quality == 1.0
+        renderer.set_quality(0.7)
+        assert renderer.face_px < settings.face_px * 0.75
+        soft = renderer.render(view).copy()
+        assert soft.shape == full.shape
+        diff = np.abs(soft.astype(int) - full.astype(int))
+        assert diff.any() and diff.mean() < 2.0            # softer, the same picture ...
+        assert abs(soft.mean() - full.mean()) < 0.03 * full.mean()   # ... and the same light
+        renderer.set_quality(1.0)
+        assert np.array_equal(renderer.render(view), full)
+        with pytest.raises(RenderError):
+            renderer.set_quality(0.05)
+
+
+@pytest.mark.parametrize("name", sorted(CASES))
+def test_the_direction_table_gives_the_same_pixels_as_working_directions_out(gl_ctx, name):
+    from domepilot.engine.render import Renderer
+
+    view = _view()
+    with Renderer(CASES[name], ctx=gl_ctx, direction_table=True) as table, \
+            Renderer(CASES[name], ctx=gl_ctx, direction_table=False) as direct:
+        assert table.direction_table and not direct.direction_table
+        assert np.array_equal(table.render(view), direct.render(view))

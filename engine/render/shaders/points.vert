@@ -6,6 +6,7 @@ in float in_intensity;
 in float in_log2dist;    // stars: a huge value (drawn as background)
 uniform float u_size_scale;
 uniform float u_depth_bias;
+uniform float u_quality;     // the cube faces' resolution share (1: the settings' own)
 out vec3 v_color;
 out float v_intensity;
 flat out float v_size;
@@ -16,5 +17,10 @@ void main() {
     v_size = max(in_size * u_size_scale, 1.0);
     gl_PointSize = v_size + 1.0;
     v_color = in_color;
-    v_intensity = in_intensity;
+    // Below quality 1 (coarser cube faces) a point held at one face pixel would spread over
+    // more output pixels and brighten the sky: its light is kept as at full quality (exactly
+    // 1 at quality 1: the same two numbers divided).
+    float full_scale = u_size_scale / u_quality;
+    float gain = (max(in_size * full_scale, 1.0) / full_scale) / (v_size / u_size_scale);
+    v_intensity = in_intensity * gain * gain;
 }
