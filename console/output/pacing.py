@@ -44,7 +44,7 @@ class LivePacer:
     KEEP_INTERVALS = 100_000
 
     def __init__(self, fps: float, *, clock: Callable[[], float] = time.monotonic,
-                 sleep: Callable[[float], None] = time.sleep, events=None,
+                 sleep: Callable[[float], None] = time.sleep, events: Any = None,
                  late_tolerance_s: float | None = None, report_every_s: float = 1.0,
                  vsync: bool = False, quality: Any = None) -> None:
         self.dt_s = 1.0 / float(fps)

@@ -44,6 +44,11 @@ def _mat3(m: np.ndarray) -> tuple[float, ...]:
     return tuple(float(x) for x in np.asarray(m, dtype=float).T.ravel())
 
 
+def _fov_deg(settings: RenderSettings) -> float:
+    """The settings' field of view (deg): never None once the settings are made."""
+    return float(settings.fov_deg if settings.fov_deg is not None else 0.0)
+
+
 def set_projector_uniforms(prog: Any, settings: RenderSettings) -> None:
     """The uniforms of ``shaders/projector.glsl`` (and ``u_size``) for the settings' frame."""
     from domepilot.engine.render.programs import set_uniform
@@ -78,6 +83,8 @@ class Renderer:
         self._ready = False
         self._quality = 1.0
         self._cube_px = 0
+        self._cube: Any = None           # CubeTarget; None for a perspective frame
+        self._dirs: Any = None           # the final pass's direction table, if any
 
     # -- set-up ---------------------------------------------------------------------------------
 
@@ -191,7 +198,7 @@ class Renderer:
         s = self.settings
         prog = program(self.ctx, "image.vert", "final.frag", (), ("projector.glsl",), defines)
         vao = self.ctx.vertex_array(prog, [(self._final_buf, "2f", "in_corner")])
-        set_uniform(prog, "u_half_fov", math.radians(s.fov_deg / 2.0))
+        set_uniform(prog, "u_half_fov", math.radians(_fov_deg(s) / 2.0))
         set_uniform(prog, "u_dome_to_cube", _mat3(q.T @ dome_basis(s.tilt_deg)))
         set_uniform(prog, "u_cam_to_cube", _mat3(q.T))
         set_uniform(prog, "u_cube", 0)
@@ -204,7 +211,7 @@ class Renderer:
         s = self.settings
         self._cube = CubeTarget(self.ctx, face_px)
         self._cube_px = face_px
-        self._faces = needed_faces(s.projection, s.fov_deg, s.tilt_deg, face_px)
+        self._faces = needed_faces(s.projection, _fov_deg(s), s.tilt_deg, face_px)
         for face, box in self._faces:
             self._cube.faces[face].scissor = box
 
@@ -221,7 +228,7 @@ class Renderer:
             return s.face_px
         if s.cube_px is not None:
             return max(16, round(s.cube_px * self._quality / 16.0) * 16)
-        return default_face_px(s.projection, s.size_px, s.width_px, s.fov_deg,
+        return default_face_px(s.projection, s.size_px, s.width_px, _fov_deg(s),
                                s.cube_quality * self._quality)
 
     def set_quality(self, quality: float) -> None:
