@@ -90,7 +90,8 @@ def _target_waypoint(scene: Scene, ins: Instruction, start: Waypoint,
 # Constructions tried, in order, when a curve that proves its clearance cannot repair a flight:
 # (what the report calls it, curve type, CurveContext changes).
 FALLBACKS: tuple[tuple[str, str, dict[str, Any]], ...] = (("rise above the body first", "Comfort", {"rise": True}),
-             ("ZoomPan", "ZoomPan", {}))
+                                                          ("ZoomPan", "ZoomPan", {}),
+                                                          ("waypoints around the body", "Comfort", {"around": True}))
 
 
 def _proved_m(geometry: CurveGeometry) -> float:

@@ -38,6 +38,7 @@ class CurveContext:
     clearance_factor: float = 0.1          # required clearance in radii (curves that prove it)
     waypoints: tuple[Waypoint, ...] = ()                  # intermediate Waypoints passed in one motion
     rise: bool = False                     # fallback: rise above the body at each end first
+    around: bool = False                   # fallback: knots on an arc around the body in the way
     graded_small_ends: bool = False        # variant: a radial end at a tiny node graded (Comfort)
     easing: str = "domepilot"              # "thesis": the thesis's easing shapes (thesis curves)
 

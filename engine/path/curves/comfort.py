@@ -31,6 +31,7 @@ from collections.abc import Callable
 import numpy as np
 from scipy.interpolate import CubicSpline
 from scipy.linalg import solve_banded
+from scipy.spatial.transform import Rotation
 
 from domepilot.engine.camera import any_perpendicular, normalize
 from domepilot.engine.path.bezier import END, START, TaggedPoints, bernstein
@@ -230,6 +231,9 @@ class Comfort(Curve):
             if up_e is not None:
                 knots.insert(len(knots) - 1, up_e[0])
                 d_end = up_e[1] if d_end is not None else None
+        if ctx.around and not smooth:
+            # Fallback: knots on an arc around the body the straight way passes deepest into.
+            knots[1:1] = _around_knots(ctx, required)
         inside = ends_inside(idx, start_w, end_w)
 
         def make(items: list[Knot]) -> Callable[[np.ndarray], np.ndarray]:
@@ -331,6 +335,49 @@ def _radial_run_m(idx: RelevantIndex, point_m: np.ndarray) -> float:
     if i < 0:
         return math.inf
     return float(np.linalg.norm(np.asarray(point_m, float) - idx.positions_m[i]))
+
+
+AROUND_STEP_DEG = 30.0       # the arc of the "waypoints around the body" fallback: a knot every this many degrees
+
+
+def _around_knots(ctx: CurveContext, required: np.ndarray) -> list[Knot]:
+    """Knots on an arc around the body the straight way from start to end passes deepest into
+    (relative to its radius; ends inside a body excluded), at ``AVOID_HEIGHT_FACTOR`` radii (plus
+    twice the required clearance) above its surface, one every ``AROUND_STEP_DEG`` of the arc
+    from the start's direction to the end's as seen from the body's centre (round the side of
+    the roll reference when they are opposite). Empty when the way passes no body."""
+    idx = ctx.relevant
+    a, b = ctx.start.position_m, ctx.end.position_m
+    ab = b - a
+    span = float(np.dot(ab, ab))
+    best, best_i = math.inf, -1
+    for i in idx.near_segment(a, b, radius_factor=1.0 + AVOID_HEIGHT_FACTOR):
+        c, r = idx.positions_m[i], float(idx.radii_m[i])
+        if min(float(np.linalg.norm(a - c)), float(np.linalg.norm(b - c))) <= r:
+            continue
+        u = min(max(float(np.dot(c - a, ab)) / span, 0.0), 1.0) if span > 0.0 else 0.0
+        depth = float(np.linalg.norm(a + u * ab - c)) / r
+        if depth < best:
+            best, best_i = depth, int(i)
+    if best_i < 0:
+        return []
+    c, r = idx.positions_m[best_i], float(idx.radii_m[best_i])
+    height = r * (1.0 + AVOID_HEIGHT_FACTOR) + 2.0 * float(required[best_i])
+    us, ue = normalize(a - c), normalize(b - c)
+    axis = np.cross(us, ue)
+    angle = math.atan2(float(np.linalg.norm(axis)), float(np.dot(us, ue)))
+    if np.linalg.norm(axis) < 1e-9:
+        axis = np.cross(us, ctx.start.roll_reference)
+        if np.linalg.norm(axis) < 1e-9:
+            axis = any_perpendicular(us)
+    axis = normalize(axis)
+    steps = max(2, math.ceil(math.degrees(angle) / AROUND_STEP_DEG))
+    out: list[Knot] = []
+    for j in range(1, steps):
+        turn = Rotation.from_rotvec(axis * (angle * j / steps))
+        tag, off = ctx.local(c + height * turn.apply(us))
+        out.append((tag, off, height, False))
+    return out
 
 
 def _rise_knot(ctx: CurveContext, point_m: np.ndarray, required: np.ndarray) -> tuple[Knot, np.ndarray] | None:
