@@ -17,6 +17,8 @@ import numpy as np
 import numpy.typing as npt
 from scipy.spatial.transform import Rotation, Slerp
 
+from domepilot.engine.frozen import freeze_arrays
+
 LOCAL_FORWARD = np.array([0.0, 0.0, -1.0])
 LOCAL_UP = np.array([0.0, 1.0, 0.0])
 LOCAL_RIGHT = np.array([1.0, 0.0, 0.0])
@@ -209,6 +211,9 @@ class Pose(Oriented):
     position: np.ndarray
     rotation: Rotation
     anchor: str | None = None
+
+    def __post_init__(self) -> None:
+        freeze_arrays(self)
 
     @classmethod
     def look_at(cls, position: np.ndarray, target: np.ndarray, up: np.ndarray,

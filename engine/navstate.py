@@ -30,6 +30,7 @@ from scipy.spatial.transform import Rotation
 from domepilot import limits as _limits
 from domepilot.engine.camera import Pose, look_at_rotation, normalize
 from domepilot.engine.errors import NavigationStateError, TimeFormatError
+from domepilot.engine.frozen import freeze_arrays
 from domepilot.engine.galactic import ICRF_TO_GALACTIC_ROTATION, WORLD_UP_ICRF
 from domepilot.engine.timeutil import parse_time, to_iso
 from domepilot.values import is_real
@@ -94,6 +95,9 @@ class NavigationState:
     yaw_rad: float = 0.0
     pitch_rad: float = 0.0
     timestamp: str | float | None = None
+
+    def __post_init__(self) -> None:
+        freeze_arrays(self)
 
     # -- reading and writing ----------------------------------------------------------------
 
@@ -199,7 +203,7 @@ class NavigationState:
         anchor = scene.node(_node_id(self.anchor), f"{where}.Anchor").id
         frame = _frame_rotation(scene, self.reference_frame or self.anchor, t_tdb_s, where)
         anchor_pos = scene.position(anchor, t_tdb_s)
-        pos_rf = self.position_m
+        pos_rf = np.array(self.position_m)   # a writable copy: Rotation.apply refuses read-only arrays
         if self.aim:
             scene.node(self.aim, f"{where}.Aim")   # must exist; does not turn the view (OpenSpace)
         look_rf = -pos_rf

@@ -17,6 +17,8 @@ import numpy as np
 import numpy.typing as npt
 from scipy.spatial import cKDTree
 
+from domepilot.engine.frozen import freeze_arrays
+
 if TYPE_CHECKING:  # only the type: the index holds the scene's nodes
     from domepilot.engine.node import Node
 
@@ -31,6 +33,9 @@ class _Group:
     indices: np.ndarray
     tree: cKDTree
     max_radius_m: float
+
+    def __post_init__(self) -> None:
+        freeze_arrays(self)
 
 
 def point_segment_distance(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:

@@ -44,6 +44,7 @@ from domepilot.engine.formats.errors import FormatError
 from domepilot.engine.formats.openspace_nodes import domepilot_node, openspace_anchor
 from domepilot.engine.formats.text import finite_float
 from domepilot.engine.formats.track import CameraTrack, anchor_positions
+from domepilot.engine.frozen import freeze_arrays
 from domepilot.engine.galactic import ICRF_TO_GALACTIC_ROTATION, from_galactic, to_galactic
 
 HEADER_TITLE = "OpenSpace_record/playback"
@@ -72,6 +73,9 @@ class CameraKeyframe:
     follow_rotation: bool
     anchor: str
     line: int = 0
+
+    def __post_init__(self) -> None:
+        freeze_arrays(self)
 
 
 @dataclass(frozen=True)

@@ -21,6 +21,7 @@ from scipy.spatial.transform import Rotation
 
 from domepilot.engine.camera import Pose, forward_of, quat_wxyz, rotation_from_wxyz, up_of
 from domepilot.engine.formats.errors import FormatError
+from domepilot.engine.frozen import freeze_arrays
 
 
 def _array(value, shape_tail: tuple[int, ...], name: str) -> np.ndarray:
@@ -72,6 +73,7 @@ class CameraTrack:
             if len(off) != n:
                 raise FormatError(f"camera track: {n} samples but {len(off)} offsets")
             object.__setattr__(self, "offset_m", off)
+        freeze_arrays(self)
 
     # -- construction -----------------------------------------------------------------------
 

@@ -13,6 +13,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from domepilot.engine.frozen import freeze_arrays
+
 START, END = 0, 1  # frame tags
 
 
@@ -26,6 +28,9 @@ class TaggedPoints:
     offsets_m: np.ndarray
     tags: np.ndarray
     node_delta_m: np.ndarray
+
+    def __post_init__(self) -> None:
+        freeze_arrays(self)
 
     @classmethod
     def build(cls, items: list[tuple[int, np.ndarray]], node_delta_m: np.ndarray) -> TaggedPoints:
@@ -60,6 +65,9 @@ class BezierSpline:
     """Cubic Bezier pieces: ``controls_m`` has shape (k, 4, 3), positions in one local frame (m)."""
 
     controls_m: np.ndarray
+
+    def __post_init__(self) -> None:
+        freeze_arrays(self)
 
     @property
     def n_pieces(self) -> int:

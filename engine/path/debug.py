@@ -13,6 +13,8 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from domepilot.engine.frozen import freeze_arrays
+
 if TYPE_CHECKING:  # the path module draws itself with this one
     from domepilot.engine.path.path import Path
 
@@ -30,6 +32,9 @@ class DebugGeometry:
     offsets_m: np.ndarray
     control_points_m: list[np.ndarray]     # per segment, (k, 3)
     knot_masks: list[np.ndarray]           # per segment, which control points the curve passes
+
+    def __post_init__(self) -> None:
+        freeze_arrays(self)
 
     def to_json(self) -> dict[str, Any]:
         return {"frame": "ICRF", "units": "m", "t": self.t_s.tolist(),

@@ -39,6 +39,7 @@ from domepilot.engine.camera import (
     slerp,
     up_of,
 )
+from domepilot.engine.frozen import freeze_arrays
 
 Vec3 = tuple[float, float, float]
 Quat = tuple[float, float, float, float]
@@ -101,6 +102,9 @@ class ReferenceUp:
     hold: float = 0.0
     linear: bool = False          # the thesis's plain weight between the holds (held_weight)
 
+    def __post_init__(self) -> None:
+        freeze_arrays(self)
+
     @classmethod
     def between(cls, r_start: Rotation, r_end: Rotation, hold: float = 0.0,
                 start_up: np.ndarray | None = None, end_up: np.ndarray | None = None,
@@ -132,7 +136,7 @@ class ReferenceUp:
             axis = any_perpendicular(self.start_up)
         axis = normalize(axis)
         w = held_weight(f, self.hold, self.linear)
-        up: FloatArray = Rotation.from_rotvec(np.outer(w * angle, axis)).apply(self.start_up)
+        up: FloatArray = Rotation.from_rotvec(np.outer(w * angle, axis)).apply(np.array(self.start_up))  # writable: Rotation.apply
         return up
 
 
@@ -172,6 +176,9 @@ class SlerpOrientation(OrientationModel):
     start_up: np.ndarray | None = None     # roll-removal references (default: the rotations' ups)
     end_up: np.ndarray | None = None
     linear: bool = False                   # the thesis's plain slerp between the holds (no easing)
+
+    def __post_init__(self) -> None:
+        freeze_arrays(self)
 
     @cached_property
     def _slerp(self) -> Slerp:
@@ -217,6 +224,9 @@ class AimOrientation(OrientationModel):
     start_up: np.ndarray | None = None
     end_up: np.ndarray | None = None
     linear: bool = False
+
+    def __post_init__(self) -> None:
+        freeze_arrays(self)
 
     def aim_points(self, f: np.ndarray, frame: np.ndarray) -> np.ndarray:
         """Aim point (n, 3) relative to the node of ``frame``."""

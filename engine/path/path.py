@@ -17,6 +17,7 @@ import numpy.typing as npt
 from scipy.spatial.transform import Rotation
 
 from domepilot.engine.camera import Pose, forward_of, quat_wxyz, rotation_from_unit_xyzw, up_of
+from domepilot.engine.frozen import freeze_arrays
 from domepilot.engine.path.debug import DebugGeometry, debug_geometry
 from domepilot.engine.path.jump import JumpSegment
 from domepilot.engine.path.segment import Segment
@@ -56,6 +57,9 @@ class PathSamples:
     segment: np.ndarray
     distance_m: np.ndarray
     rotations: Rotation
+
+    def __post_init__(self) -> None:
+        freeze_arrays(self)
 
     def __len__(self) -> int:
         return len(self.t_s)

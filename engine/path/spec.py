@@ -23,6 +23,7 @@ import numpy as np
 from domepilot import limits as _limits
 from domepilot.engine.easing import EASINGS
 from domepilot.engine.errors import NavigationStateError, SpecError
+from domepilot.engine.frozen import freeze_arrays
 from domepilot.engine.navstate import MAX_DISTANCE_M, NavigationState
 from domepilot.values import ValueProblem, is_real, is_vec3, real
 
@@ -79,6 +80,9 @@ class Instruction:
     waypoints: tuple[Instruction, ...] = ()   # states passed through on the way (in order)
     time_s: float | None = None                 # for a waypoint: seconds after the motion starts
     source: str = ""                            # the specification's source (file name), or ""
+
+    def __post_init__(self) -> None:
+        freeze_arrays(self)
 
     def _key(self) -> tuple[object, ...]:
         """Every field, arrays and navigation states by their bits (what planning reads)."""

@@ -26,6 +26,7 @@ import numpy.typing as npt
 from scipy.spatial.transform import Rotation
 
 from domepilot.engine.camera import Oriented, Pose, any_perpendicular, look_at_rotation, normalize
+from domepilot.engine.frozen import freeze_arrays
 from domepilot.engine.navstate import NavigationState, model_frame_rotation
 from domepilot.engine.node import Node
 from domepilot.engine.scene import Scene
@@ -49,6 +50,9 @@ class Waypoint(Oriented):
     offset_m: np.ndarray
     rotation: Rotation
     reference_up: np.ndarray | None = None   # the up vector roll removal levels against
+
+    def __post_init__(self) -> None:
+        freeze_arrays(self)
 
     @property
     def roll_reference(self) -> np.ndarray:
@@ -190,7 +194,7 @@ def position_waypoint(scene: Scene, node: Node, offset_m: np.ndarray, start: Way
     the node's model frame (body-fixed; Galactic for a node without a rotation model), as
     OpenSpace's ``computeWaypointFromNodeInfo`` reads an instruction's ``Position``."""
     centre = scene.position(node.id)
-    offset = model_frame_rotation(scene, node.id).apply(np.asarray(offset_m, dtype=float))
+    offset = model_frame_rotation(scene, node.id).apply(np.array(offset_m, dtype=float))
     up = target_up(scene, node.id) if use_target_up else start.roll_reference
     return Waypoint(node.id, centre, valid_radius_m(node), offset, look_at_rotation(-offset, up), up)
 

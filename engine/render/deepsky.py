@@ -34,6 +34,7 @@ from typing import Any
 
 import numpy as np
 
+from domepilot.engine.frozen import freeze_arrays
 from domepilot.engine.render.instances import InstanceBuffers
 from domepilot.engine.render.stars import PARSEC_M, catalogue_weight
 
@@ -64,6 +65,9 @@ class GalaxyView:
     bulge: float = 0.08
     intensity: float = 1.0
     catalogue_fade: bool = False
+
+    def __post_init__(self) -> None:
+        freeze_arrays(self)
 
 
 # Known orientations: inclination and position angle (deg) of the major axis, seen from here.

@@ -28,6 +28,8 @@ from pathlib import Path
 
 import numpy as np
 
+from domepilot.engine.frozen import freeze_arrays
+
 PARSEC_M = 3.0856775814913673e16
 AU_M = 1.495978707e11
 DATA_FILE = Path(__file__).resolve().parents[1] / "data" / "hip2_subset.npz"
@@ -61,6 +63,9 @@ class StarField:
     mag: np.ndarray
     bv: np.ndarray
 
+    def __post_init__(self) -> None:
+        freeze_arrays(self)
+
     def brighter_than(self, mag_limit: float) -> StarField:
         keep = self.mag <= mag_limit
         return StarField(self.directions[keep], self.mag[keep], self.bv[keep])
@@ -79,6 +84,9 @@ class StarCatalog:
     vmag: np.ndarray
     bv: np.ndarray
     parallax_ok: np.ndarray
+
+    def __post_init__(self) -> None:
+        freeze_arrays(self)
 
     def index(self, hip: int) -> int:
         """Row of a Hipparcos number (KeyError if the subset lacks it)."""
@@ -191,6 +199,9 @@ class ApparentStars:
     bv: np.ndarray
     hip: np.ndarray
     weight: float
+
+    def __post_init__(self) -> None:
+        freeze_arrays(self)
 
 
 def apparent_stars(camera_m: np.ndarray, sun_m: np.ndarray, mag_limit: float,

@@ -15,6 +15,7 @@ from typing import Any
 
 import numpy as np
 
+from domepilot.engine.frozen import freeze_arrays
 from domepilot.engine.render.deepsky import GalaxyView, galaxy_for_node, milky_way
 
 # Surface styles the body shader knows (bodies.py maps them to shader codes).
@@ -42,6 +43,9 @@ class BodyView:
     rotation: np.ndarray | None = None          # 3x3 body-fixed -> world; None = identity
     rings_m: tuple[float, float] | None = None  # inner, outer ring radius in the equator plane
 
+    def __post_init__(self) -> None:
+        freeze_arrays(self)
+
 
 @dataclass(frozen=True, eq=False)
 class MarkerView:
@@ -51,6 +55,9 @@ class MarkerView:
     position_m: np.ndarray
     color_rgb: tuple[float, float, float] = (1.0, 1.0, 1.0)
     size_px: float | None = None                # None: settings.marker_px
+
+    def __post_init__(self) -> None:
+        freeze_arrays(self)
 
 
 @dataclass(frozen=True, eq=False)
@@ -64,6 +71,9 @@ class SpriteView:
     intensity: float = 1.0
     shape: str = "glow"
 
+    def __post_init__(self) -> None:
+        freeze_arrays(self)
+
 
 @dataclass(frozen=True, eq=False)
 class TrailView:
@@ -73,6 +83,9 @@ class TrailView:
     color_rgb: tuple[float, float, float] = (0.5, 0.6, 0.8)
     alpha: float = 0.6
     fade: bool = True
+
+    def __post_init__(self) -> None:
+        freeze_arrays(self)
 
 
 @dataclass(frozen=True, eq=False)
@@ -90,6 +103,9 @@ class PathDebug:
     direction_length_m: float | None = None
     direction_every: int = 8
 
+    def __post_init__(self) -> None:
+        freeze_arrays(self)
+
 
 @dataclass(frozen=True, eq=False)
 class FrameView:
@@ -106,6 +122,9 @@ class FrameView:
     debug: PathDebug | None = None
     stars: bool = True
     galaxies: Sequence[GalaxyView] = ()
+
+    def __post_init__(self) -> None:
+        freeze_arrays(self)
 
     @classmethod
     def from_pose(cls, pose: Any, **kwargs: Any) -> FrameView:

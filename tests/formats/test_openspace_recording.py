@@ -94,7 +94,7 @@ def test_follow_rotation_stores_body_fixed_offsets(track, scene):
     b = parse_recording(format_recording(track, scene, follow_rotation=True))
     assert all(k.follow_rotation for k in b) and not any(k.follow_rotation for k in a)
     earth = scene.body_rotation("Earth", scene.t_tdb_s)
-    icrf = earth.apply(b[0].position_m)
+    icrf = earth.apply(np.array(b[0].position_m))   # Rotation.apply refuses read-only arrays
     np.testing.assert_allclose(spice_matrix() @ icrf, a[0].position_m, rtol=1e-12, atol=1e-6)
 
 

@@ -8,9 +8,11 @@ is ambiguous") the first time two such objects meet in ``==``, ``in`` or a dict;
 from __future__ import annotations
 
 import ast
+import dataclasses
 from pathlib import Path
 
 import numpy as np
+import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -48,3 +50,93 @@ def test_a_pose_meets_another_in_equality_without_raising():
 
     a, b = pose(), pose()
     assert a == a and a != b and len({a, b}) == 2
+
+
+# -- read-only arrays -----------------------------------------------------------------------------
+
+def _array_field_dataclasses() -> list[tuple[str, str]]:
+    """(module, class) of every frozen dataclass in engine/ with an array field (its own)."""
+    found = []
+    for path in sorted((ROOT / "engine").rglob("*.py")):
+        tree = ast.parse(path.read_text(encoding="utf-8"))
+        module = "domepilot." + ".".join(path.relative_to(ROOT).with_suffix("").parts)
+        for node in ast.walk(tree):
+            if not isinstance(node, ast.ClassDef):
+                continue
+            for deco in node.decorator_list:
+                if not (isinstance(deco, ast.Call) and getattr(deco.func, "id", None) == "dataclass"):
+                    continue
+                kws = {k.arg: ast.unparse(k.value) for k in deco.keywords}
+                fields = " ".join(ast.unparse(s.annotation) for s in node.body if isinstance(s, ast.AnnAssign))
+                if kws.get("frozen") == "True" and ("ndarray" in fields or "NDArray" in fields):
+                    found.append((module, node.name))
+    return found
+
+
+def _arrays(value):
+    if isinstance(value, np.ndarray):
+        yield value
+    elif isinstance(value, tuple):
+        for v in value:
+            yield from _arrays(v)
+
+
+def _workload(scene) -> None:
+    """Engine calls that between them build an instance of every frozen array-holding class."""
+    from domepilot.engine.formats.openspace_recording import format_recording, parse_recording
+    from domepilot.engine.formats.track import CameraTrack
+    from domepilot.engine.navstate import NavigationState
+    from domepilot.engine.path import CURVES, create_path
+    from domepilot.engine.render.stars import apparent_stars, load_stars
+    from domepilot.engine.render.view import FrameView, PathDebug
+
+    for name in sorted(CURVES):
+        path = create_path({"Instructions": [{"TargetType": "Node", "Target": "Moon", "PathType": name}]}, scene)
+        path.sample(np.linspace(0.0, path.duration, 5))
+        path.pose(0.5 * path.duration)
+        geo = path.debug_geometry(20)
+    via = {"Instructions": [{"TargetType": "Node", "Target": "Mars", "Position": [0.0, 0.0, 2e7],
+                             "Waypoints": [{"TargetType": "Node", "Target": "Moon"}]}]}
+    path = create_path(via, scene, start="Earth")
+    path.start_pose                 # a plain Pose (path.pose gives PathPoses)
+    NavigationState.from_dict({"Anchor": "Earth", "Position": [1e7, 0.0, 0.0]}, "test")
+    track = CameraTrack.from_path(path, fps=2.0)
+    parse_recording(format_recording(track, scene))
+    view = FrameView.from_scene(scene, path.pose(1.0),
+                                debug=PathDebug(geo.positions_m, None, geo.control_points_m[0]))
+    load_stars()
+    apparent_stars(view.camera_position_m, view.sun_position_m, 6.0)
+
+
+def test_frozen_dataclasses_hold_read_only_arrays(scene, monkeypatch):
+    """``frozen`` holds for the arrays too: no field of a real instance can be written into."""
+    import importlib
+
+    built: dict[str, list] = {}
+    for module, name in _array_field_dataclasses():
+        cls = getattr(importlib.import_module(module), name)
+        original = cls.__init__
+
+        def record(self, *args, _original=original, _key=f"{module}.{name}", **kwargs):
+            _original(self, *args, **kwargs)
+            built.setdefault(_key, []).append(self)
+
+        monkeypatch.setattr(cls, "__init__", record)
+    _workload(scene)
+    classes = {f"{m}.{n}" for m, n in _array_field_dataclasses()}
+    assert classes - set(built) == set(), "the workload builds none of these: extend it"
+    writable = sorted({f"{key}.{f.name}" for key, objs in built.items() for obj in objs
+                       for f in dataclasses.fields(obj)
+                       if any(a.flags.writeable for a in _arrays(getattr(obj, f.name)))})
+    assert not writable, "writable arrays in frozen dataclasses (call engine.frozen.freeze_arrays): " + ", ".join(writable)
+
+
+def test_a_frozen_value_keeps_the_callers_array_writable():
+    from domepilot.engine.camera import Pose
+
+    position = np.array([1.0, 2.0, 3.0])
+    pose = Pose.look_at(position, np.zeros(3), np.array([0.0, 0.0, 1.0]))
+    with pytest.raises(ValueError, match="read-only"):
+        pose.position[0] = 9.0
+    position[0] = 4.0          # the caller's own array is as it was: writable
+    assert position.flags.writeable

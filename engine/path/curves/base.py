@@ -17,6 +17,7 @@ from typing import TYPE_CHECKING, Any, ClassVar
 import numpy as np
 
 from domepilot.engine.errors import SpecError
+from domepilot.engine.frozen import freeze_arrays
 from domepilot.engine.path.bezier import END, START, TaggedPoints
 from domepilot.engine.path.orientation import OrientationModel
 from domepilot.engine.path.waypoints import Waypoint
@@ -80,6 +81,9 @@ class CurveGeometry:
     repairs: tuple[str, ...] = ()                                  # what the collision repair changed (report)
     clearance: dict[str, Any] | None = None                        # proved clearance figures (report)
     waypoint_mask: np.ndarray | None = None              # knots that are start / waypoints / end
+
+    def __post_init__(self) -> None:
+        freeze_arrays(self)
 
 
 class Curve(ABC):

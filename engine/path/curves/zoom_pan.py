@@ -57,6 +57,7 @@ from scipy.spatial.transform import Rotation
 
 from domepilot.engine.camera import any_perpendicular, forward_of, look_at_rotation, normalize, slerp, up_of
 from domepilot.engine.easing import smootherstep_with_slope
+from domepilot.engine.frozen import freeze_arrays
 from domepilot.engine.motion import ECLIPTIC_TO_ICRF
 from domepilot.engine.path.bezier import END, START, TaggedPoints, pieces_from_bezier_points
 from domepilot.engine.path.certify import Violation, ends_inside, required_clearance_m, spline_check
@@ -466,6 +467,9 @@ class _Flight:
     points: TaggedPoints
     knot_mask: np.ndarray
     controls: tuple[np.ndarray, np.ndarray]
+
+    def __post_init__(self) -> None:
+        freeze_arrays(self)
 
 
 def _flight(ctx: CurveContext, model: OptimalZoomPan, blend: EndBlend, lift: np.ndarray) -> _Flight:
