@@ -98,7 +98,7 @@ def _workload(scene) -> None:
     via = {"Instructions": [{"TargetType": "Node", "Target": "Mars", "Position": [0.0, 0.0, 2e7],
                              "Waypoints": [{"TargetType": "Node", "Target": "Moon"}]}]}
     path = create_path(via, scene, start="Earth")
-    path.start_pose                 # a plain Pose (path.pose gives PathPoses)
+    assert path.start_pose.anchor == "Earth"    # a plain Pose (path.pose gives PathPoses)
     NavigationState.from_dict({"Anchor": "Earth", "Position": [1e7, 0.0, 0.0]}, "test")
     track = CameraTrack.from_path(path, fps=2.0)
     parse_recording(format_recording(track, scene))
