@@ -10,6 +10,10 @@ from typing import Any
 import numpy as np
 
 from domepilot import limits as _limits
+from domepilot.engine.ephemeris import range_problem
+from domepilot.engine.errors import TimeFormatError
+from domepilot.engine.profile import ProfileError, load_profile
+from domepilot.engine.timeutil import parse_time
 
 
 def _clean(value: Any) -> Any:
@@ -53,7 +57,7 @@ MIN_FPS = _limits.MIN_FPS
 
 def check_fps(value: float | None, option: str = "--fps") -> None:
     """Raise ConsoleError unless ``value`` (frames or samples per second) is None or in [MIN_FPS, MAX_FPS]."""
-    from domepilot.console.errors import ConsoleError
+    from domepilot.console.errors import ConsoleError  # here: keeps domepilot --help light
 
     if value is not None and not (math.isfinite(value) and MIN_FPS <= value <= MAX_FPS):
         raise ConsoleError(f"{option}: must be a positive number per second, at most {MAX_FPS:g} "
@@ -62,7 +66,7 @@ def check_fps(value: float | None, option: str = "--fps") -> None:
 
 def check_range(value: float | None, option: str, low: float, high: float, unit: str = "") -> None:
     """Raise ConsoleError naming ``option`` unless ``value`` is None or finite within [low, high]."""
-    from domepilot.console.errors import ConsoleError
+    from domepilot.console.errors import ConsoleError  # here: keeps domepilot --help light
 
     if value is not None and not (math.isfinite(value) and low <= value <= high):
         raise ConsoleError(f"{option}: must lie in {low:g}..{high:g}{unit}, got {value:g}")
@@ -73,7 +77,7 @@ def check_out_folder(path: str | None, option: str) -> None:
     device, a FIFO): frames or reports would be written into it."""
     from pathlib import Path
 
-    from domepilot.console.errors import ConsoleError
+    from domepilot.console.errors import ConsoleError  # here: keeps domepilot --help light
 
     if path is not None and Path(path).exists() and not Path(path).is_dir():
         raise ConsoleError(f"{option} {path}: is a file, not a folder; give a folder for the output")
@@ -81,7 +85,7 @@ def check_out_folder(path: str | None, option: str) -> None:
 
 def check_seconds(value: float | None, option: str, *, positive: bool = False) -> None:
     """Raise ConsoleError unless ``value`` (s) is None or finite and >= 0 (> 0 with ``positive``)."""
-    from domepilot.console.errors import ConsoleError
+    from domepilot.console.errors import ConsoleError  # here: keeps domepilot --help light
 
     if value is None:
         return
@@ -94,10 +98,7 @@ def check_time_option(value: str | None, option: str = "--at") -> None:
     """Raise an error naming ``option`` unless ``value`` is a time inside the ephemeris range."""
     if value is None:
         return
-    from domepilot.console.errors import ConsoleError
-    from domepilot.engine.ephemeris import range_problem
-    from domepilot.engine.errors import TimeFormatError
-    from domepilot.engine.timeutil import parse_time
+    from domepilot.console.errors import ConsoleError  # here: keeps domepilot --help light
 
     try:
         t_tdb_s = parse_time(value, option)
@@ -111,8 +112,7 @@ def check_time_option(value: str | None, option: str = "--at") -> None:
 def load_profile_option(name: str | None, default: str = "monitor", option: str = "--profile"):
     """The display profile ``name`` (a shipped name or a .toml file), else ``default`` (the show's,
     already checked by the show parser); an unknown or broken ``name`` is an error naming ``option``."""
-    from domepilot.console.errors import ConsoleError
-    from domepilot.engine.profile import ProfileError, load_profile
+    from domepilot.console.errors import ConsoleError  # here: keeps domepilot --help light
 
     if not name:
         return load_profile(default)
@@ -131,7 +131,7 @@ def camera_start(value: str | None, scene):
         return None
     from pathlib import Path
 
-    from domepilot.engine.formats import read_camera_start
+    from domepilot.engine.formats import read_camera_start  # here: keeps domepilot --help light
 
     p = Path(value)
     if p.exists() or p.suffix.lower() in (".navstate", ".json", ".profile", ".lua") or value.lstrip().startswith("{"):

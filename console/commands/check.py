@@ -11,7 +11,8 @@ from __future__ import annotations
 import argparse
 from pathlib import Path as FilePath
 
-from domepilot.console.commands._common import print_json
+from domepilot.console.commands._common import load_profile_option, print_json
+from domepilot.engine.scene import Scene
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -28,11 +29,9 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def check_show(show, profile_name: str | None = None, plots_dir: str | None = None) -> dict:
     """The preflight report of ``show`` (a parsed Show) as a dict; ``passed`` is the verdict."""
-    from domepilot.console.check_report import cue_report
-    from domepilot.console.commands._common import load_profile_option
-    from domepilot.console.show.planning import plan_cue, start_pose
-    from domepilot.console.show.preflight import check_targets
-    from domepilot.engine.scene import Scene
+    from domepilot.console.check_report import cue_report  # here: keeps domepilot --help light
+    from domepilot.console.show.planning import plan_cue, start_pose  # here: keeps domepilot --help light
+    from domepilot.console.show.preflight import check_targets  # here: keeps domepilot --help light
 
     prof = load_profile_option(profile_name, show.profile)
     scene = Scene.default(at=show.time)
@@ -43,7 +42,7 @@ def check_show(show, profile_name: str | None = None, plots_dir: str | None = No
         path = plan_cue(cue, scene, pose, prof, show.curve)
         rep = cue_report(cue, path, prof)
         if plots_dir is not None:
-            from domepilot.engine.path.report_plot import plot_path_report
+            from domepilot.engine.path.report_plot import plot_path_report  # here: keeps domepilot --help light
 
             out = FilePath(plots_dir) / f"cue{cue.index:02d}.png"
             rep["plot"] = str(plot_path_report(path, prof, out))
@@ -54,8 +53,8 @@ def check_show(show, profile_name: str | None = None, plots_dir: str | None = No
 
 
 def run(args: argparse.Namespace) -> int:
-    from domepilot.console.errors import ConsoleError
-    from domepilot.console.show.parse import load_show
+    from domepilot.console.errors import ConsoleError  # here: keeps domepilot --help light
+    from domepilot.console.show.parse import load_show  # here: keeps domepilot --help light
 
     if args.plots is not None and FilePath(args.plots).exists() and not FilePath(args.plots).is_dir():
         raise ConsoleError(f"--plots {args.plots}: is a file; give a folder for the pictures")

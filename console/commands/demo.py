@@ -19,6 +19,9 @@ import time
 from pathlib import Path
 from typing import Any
 
+from domepilot.console.commands._common import _clean, check_fps, check_out_folder, check_seconds, load_profile_option
+from domepilot.engine.scene import Scene
+
 DEFAULT_SHOW = "thesis_example"
 DEFAULT_PROFILE = "dome-unidirectional"
 
@@ -42,15 +45,18 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from domepilot.console.commands._common import check_fps, check_out_folder, check_seconds, load_profile_option
-    from domepilot.console.errors import ConsoleError
-    from domepilot.console.output import OutputLayer, OutputSpec, RunnerOutput, display_available
-    from domepilot.console.playback import play_loop
-    from domepilot.console.runner import EventLog, ShowRunner, VirtualClock
-    from domepilot.console.show import load_show, preflight
-    from domepilot.devices import CommandStream
-    from domepilot.engine.render import output_settings
-    from domepilot.engine.scene import Scene
+    from domepilot.console.errors import ConsoleError  # here: keeps domepilot --help light
+    from domepilot.console.output import (  # here: keeps domepilot --help light
+        OutputLayer,
+        OutputSpec,
+        RunnerOutput,
+        display_available,
+    )
+    from domepilot.console.playback import play_loop  # here: keeps domepilot --help light
+    from domepilot.console.runner import EventLog, ShowRunner, VirtualClock  # here: keeps domepilot --help light
+    from domepilot.console.show import load_show, preflight  # here: keeps domepilot --help light
+    from domepilot.devices import CommandStream  # here: keeps domepilot --help light
+    from domepilot.engine.render import output_settings  # here: keeps domepilot --help light
 
     if args.size < 64:
         raise ConsoleError(f"--size: must be at least 64 px, got {args.size}")
@@ -108,7 +114,7 @@ def run(args: argparse.Namespace) -> int:
                     last_state[0] = key
                     img = layer.last_image
                     if frame.state.value == "holding" and img is not None:
-                        from domepilot.engine.render._encoder import encode
+                        from domepilot.engine.render._encoder import encode  # here: keeps domepilot --help light
 
                         h, w = img.shape[:2]
                         encode(str(stills / f"cue{frame.cue_index + 1}_{frame.cue_name}.png"), "png", h, w,
@@ -125,8 +131,8 @@ def run(args: argparse.Namespace) -> int:
         events.close()
 
     reports = []
-    from domepilot.console.check_report import cue_report
-    from domepilot.engine.path.report_plot import plot_path_report
+    from domepilot.console.check_report import cue_report  # here: keeps domepilot --help light
+    from domepilot.engine.path.report_plot import plot_path_report  # here: keeps domepilot --help light
 
     for n, (cue, name, path) in enumerate(flights, start=1):
         picture = out / f"path{n}_cue{cue + 1}_{name}.png"
@@ -140,8 +146,6 @@ def run(args: argparse.Namespace) -> int:
             console.print(f"[yellow]cue {cue + 1} {name}[/]: {v['limit']} {v['value']:.3g} over the "
                           f"{profile.name} limit {v['allowed']:.3g}"
                           + (f"; shortest duration that meets it {shortest:.1f} s" if shortest else ""))
-    from domepilot.console.commands._common import _clean
-
     (out / "path_report.json").write_text(json.dumps(_clean(reports), indent=2) + "\n")
     elapsed = time.perf_counter() - t0
     video = f"{out / 'show.mp4'}" if args.format == "mp4" else f"{out}/frame_*.png"

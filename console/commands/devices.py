@@ -43,19 +43,19 @@ def register(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[ty
 def run(args: argparse.Namespace) -> int:
     """List devices (or watch one); returns the exit status."""
     if args.seconds is not None and not (math.isfinite(args.seconds) and args.seconds > 0):
-        from domepilot.console.errors import ConsoleError
+        from domepilot.console.errors import ConsoleError  # here: keeps domepilot --help light
 
         raise ConsoleError(f"--seconds: must be a finite number of seconds above 0 (leave it out to "
                            f"watch until Ctrl-C), got {args.seconds:g}")
     if args.learn:
         return _learn(args)
     if args.out or args.commands:
-        from domepilot.console.errors import ConsoleError
+        from domepilot.console.errors import ConsoleError  # here: keeps domepilot --help light
 
         raise ConsoleError("--out and --commands go with --learn URL")
     if args.watch:
         return _watch(args)
-    from domepilot.devices.discovery import discover
+    from domepilot.devices.discovery import discover  # here: keeps domepilot --help light
 
     found = discover(tuple(args.kind or ("hid", "serial", "can")))
     if args.json:
@@ -73,7 +73,7 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _watch(args: argparse.Namespace) -> int:
-    from domepilot.devices import CommandStream, NoticeKind, open_controller
+    from domepilot.devices import CommandStream, NoticeKind, open_controller  # here: keeps domepilot --help light
 
     controller = open_controller(args.watch, args.mapping)
     print(f"watching {controller.url} (mapping: {controller.mapping.name}); Ctrl-C to stop",
@@ -104,9 +104,14 @@ def _watch(args: argparse.Namespace) -> int:
 def _learn(args: argparse.Namespace) -> int:
     from pathlib import Path
 
-    from domepilot.console.errors import ConsoleError
-    from domepilot.devices import CommandKind, Mapping, load_mapping, open_controller
-    from domepilot.devices.learn import (
+    from domepilot.console.errors import ConsoleError  # here: keeps domepilot --help light
+    from domepilot.devices import (  # here: keeps domepilot --help light
+        CommandKind,
+        Mapping,
+        load_mapping,
+        open_controller,
+    )
+    from domepilot.devices.learn import (  # here: keeps domepilot --help light
         LEARN_ORDER,
         check_target,
         learn,

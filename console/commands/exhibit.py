@@ -15,6 +15,8 @@ import signal
 import sys
 from pathlib import Path
 
+from domepilot.console.commands._common import check_fps, check_range, load_profile_option
+from domepilot.engine.profile import load_profile
 from domepilot.limits import MAX_IMAGE_PX, MAX_PORT, MAX_SPEED, MIN_PORT
 
 
@@ -70,7 +72,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[ty
 
 
 def _parse_time(text: str, tz: dt.tzinfo, what: str) -> dt.datetime:
-    from domepilot.console.errors import ConsoleError
+    from domepilot.console.errors import ConsoleError  # here: keeps domepilot --help light
 
     try:
         t = dt.datetime.fromisoformat(text.strip().replace("Z", "+00:00"))
@@ -78,7 +80,7 @@ def _parse_time(text: str, tz: dt.tzinfo, what: str) -> dt.datetime:
         raise ConsoleError(f"{what}: expected an ISO-8601 time such as 2026-12-14T18:00 or "
                            f"2026-12-14T17:00:00Z, got {text!r}") from None
     if t.tzinfo is None:
-        from domepilot.console.exhibit.calendar import local_to_utc
+        from domepilot.console.exhibit.calendar import local_to_utc  # here: keeps domepilot --help light
 
         return local_to_utc(t, tz)  # type: ignore[arg-type]
     return t.astimezone(dt.UTC)
@@ -86,14 +88,16 @@ def _parse_time(text: str, tz: dt.tzinfo, what: str) -> dt.datetime:
 
 def run(args: argparse.Namespace) -> int:
     """Run the exhibit (or write its unit); returns the exit status."""
-    from domepilot.console.commands._common import check_fps, check_range, load_profile_option
-    from domepilot.console.errors import ConsoleError
-    from domepilot.devices.registry import check_url
+    from domepilot.console.errors import ConsoleError  # here: keeps domepilot --help light
+    from domepilot.devices.registry import check_url  # here: keeps domepilot --help light
 
     if not args.schedule:
         raise ConsoleError("a SCHEDULE file is required, e.g. domepilot exhibit "
                            "shows/schedules/museum_day.toml")
-    from domepilot.console.exhibit.schedule import load_schedule, verify_show_files
+    from domepilot.console.exhibit.schedule import (  # here: keeps domepilot --help light
+        load_schedule,
+        verify_show_files,
+    )
 
     schedule = load_schedule(args.schedule)
     if args.print_unit or args.install_unit:
@@ -116,7 +120,7 @@ def run(args: argparse.Namespace) -> int:
     for url in args.controller:
         check_url(url)
     if args.output:
-        from domepilot.console.output import display_available, parse_outputs
+        from domepilot.console.output import display_available, parse_outputs  # here: keeps domepilot --help light
 
         specs = parse_outputs(args.output, "--output")
         if any(s.kind == "window" for s in specs) and not display_available():
@@ -129,9 +133,9 @@ def run(args: argparse.Namespace) -> int:
     verify_show_files(schedule)
     cache = _preflight(schedule, args.profile)
 
-    from domepilot.console.exhibit.clock import Clock, RealClock, VirtualClock
-    from domepilot.console.exhibit.controls import check_urls
-    from domepilot.console.exhibit.logs import setup_logging
+    from domepilot.console.exhibit.clock import Clock, RealClock, VirtualClock  # here: keeps domepilot --help light
+    from domepilot.console.exhibit.controls import check_urls  # here: keeps domepilot --help light
+    from domepilot.console.exhibit.logs import setup_logging  # here: keeps domepilot --help light
 
     check_urls(args.controller)
     tz = schedule.timezone
@@ -149,7 +153,7 @@ def run(args: argparse.Namespace) -> int:
     server = None
     latest: dict = {}
     if args.health_port is not None:   # before anything opens: a port in use is the operator's to fix
-        from domepilot.console.exhibit.health import HealthServer
+        from domepilot.console.exhibit.health import HealthServer  # here: keeps domepilot --help light
 
         try:
             server = HealthServer(args.health_port, lambda: dict(latest))
@@ -178,9 +182,9 @@ def run(args: argparse.Namespace) -> int:
 
 def _supervise(args, schedule, clock, cache, state_dir, until, server, latest: dict):
     """Build the supervisor and run it until ``until``, a stop or SIGTERM; returns it."""
-    from domepilot.console.exhibit.controls import Controls
-    from domepilot.console.exhibit.notify import SdNotifier
-    from domepilot.console.exhibit.supervisor import Supervisor
+    from domepilot.console.exhibit.controls import Controls  # here: keeps domepilot --help light
+    from domepilot.console.exhibit.notify import SdNotifier  # here: keeps domepilot --help light
+    from domepilot.console.exhibit.supervisor import Supervisor  # here: keeps domepilot --help light
 
     factory = _player_factory(args, schedule, clock, cache)
     controls = Controls(args.controller, mapping=args.mapping) if args.controller else None
@@ -202,9 +206,9 @@ def _preflight(schedule, profile):
     """Load and preflight every show the schedule names, and check the idle behaviour against
     the scene, before anything plays: a broken file exits 2 naming the schedule key and the
     show's file, cue and key. Returns the filled show cache for the players."""
-    from domepilot.console.errors import ShowFileError, ShowUnavailable
-    from domepilot.console.exhibit.idle import check_idle
-    from domepilot.console.exhibit.showcache import ShowCache
+    from domepilot.console.errors import ShowFileError, ShowUnavailable  # here: keeps domepilot --help light
+    from domepilot.console.exhibit.idle import check_idle  # here: keeps domepilot --help light
+    from domepilot.console.exhibit.showcache import ShowCache  # here: keeps domepilot --help light
 
     cache = ShowCache(profile)
     named = [(f"show[{i}].show", e.show) for i, e in enumerate(schedule.entries)]
@@ -228,18 +232,17 @@ def _player_factory(args: argparse.Namespace, schedule, clock, cache):
     The players share one show cache (a restart reloads nothing), one frame counter and one
     renderer backoff."""
     if args.dry_run:
-        from domepilot.console.exhibit.simulate import SimulatedPlayer
+        from domepilot.console.exhibit.simulate import SimulatedPlayer  # here: keeps domepilot --help light
 
         return SimulatedPlayer
     import itertools
 
-    from domepilot.console.exhibit.backoff import Backoff
-    from domepilot.console.exhibit.runner_player import RunnerPlayer
+    from domepilot.console.exhibit.backoff import Backoff  # here: keeps domepilot --help light
+    from domepilot.console.exhibit.runner_player import RunnerPlayer  # here: keeps domepilot --help light
 
     output_factory = None
     if args.render or args.output:
-        from domepilot.console.exhibit.output import RenderOutput
-        from domepilot.engine.profile import load_profile
+        from domepilot.console.exhibit.output import RenderOutput  # here: keeps domepilot --help light
 
         profile = load_profile(args.profile) if args.profile else \
             cache.get(schedule.entries[0].show).profile
@@ -266,7 +269,7 @@ def _player_factory(args: argparse.Namespace, schedule, clock, cache):
 
 
 def _unit(args: argparse.Namespace) -> int:
-    from domepilot.console.exhibit.unit import render_unit
+    from domepilot.console.exhibit.unit import render_unit  # here: keeps domepilot --help light
 
     text = render_unit(args.schedule, user=args.user,
                        health_port=args.health_port if args.health_port is not None else 8765,
@@ -274,7 +277,7 @@ def _unit(args: argparse.Namespace) -> int:
     if args.print_unit:
         sys.stdout.write(text)
         return 0
-    from domepilot.console.errors import ConsoleError
+    from domepilot.console.errors import ConsoleError  # here: keeps domepilot --help light
 
     path = Path(args.unit_path)
     try:

@@ -31,6 +31,7 @@ from domepilot.console.commands._common import (
     check_time_option,
     load_profile_option,
 )
+from domepilot.engine.scene import Scene
 
 FORMATS = ("openspace", "gaiasky", "csv", "json")
 
@@ -64,9 +65,9 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def _load_document(path: Path):
     """The parsed file (dict) for kind detection; errors name the file."""
-    from domepilot.console.errors import ShowFileError
-    from domepilot.engine.formats.text import read_utf8
-    from domepilot.userfile import load_json, load_toml
+    from domepilot.console.errors import ShowFileError  # here: keeps domepilot --help light
+    from domepilot.engine.formats.text import read_utf8  # here: keeps domepilot --help light
+    from domepilot.userfile import load_json, load_toml  # here: keeps domepilot --help light
 
     def error(where, message: str) -> ShowFileError:
         return ShowFileError(str(where), message)
@@ -83,7 +84,7 @@ def _recording_input(path: Path) -> bool:
     if suffix == ".json" and path.is_file():
         # A camera track has "samples"; read with the bounded JSON reader (a hostile file is then
         # reported by the specification reader, which names the problem).
-        from domepilot.userfile import load_json
+        from domepilot.userfile import load_json  # here: keeps domepilot --help light
 
         def not_a_track(where, message):
             return ValueError(message)
@@ -106,25 +107,23 @@ def build_track(source: str, scene, fps: float, profile: str | None = None, star
 
     A path specification is planned in ``scene``; a show is flown in the scene at its own time.
     """
-    from domepilot.console.errors import ConsoleError
-    from domepilot.engine.formats import CameraTrack
-    from domepilot.engine.path import create_path
+    from domepilot.console.errors import ConsoleError  # here: keeps domepilot --help light
+    from domepilot.engine.formats import CameraTrack  # here: keeps domepilot --help light
+    from domepilot.engine.path import create_path  # here: keeps domepilot --help light
 
     path = Path(source)
     if _recording_input(path):
-        from domepilot.engine.formats.recorded_flight import read_any_track
+        from domepilot.engine.formats.recorded_flight import read_any_track  # here: keeps domepilot --help light
 
         return read_any_track(path, scene), scene
     if not path.exists() and not path.suffix:
-        from domepilot.console.show.parse import resolve_show
+        from domepilot.console.show.parse import resolve_show  # here: keeps domepilot --help light
 
         path = resolve_show(source)   # a shipped show by name, as play and render take it
     doc = _load_document(path)
     if _is_show(doc):
-        from domepilot.console.commands._common import load_profile_option
-        from domepilot.console.show import load_show, preflight
-        from domepilot.console.timeline import show_frames
-        from domepilot.engine.scene import Scene
+        from domepilot.console.show import load_show, preflight  # here: keeps domepilot --help light
+        from domepilot.console.timeline import show_frames  # here: keeps domepilot --help light
 
         if start is not None:
             raise ConsoleError(f"{path}: --start applies to a path specification; a show has its own start")
@@ -142,9 +141,13 @@ def build_track(source: str, scene, fps: float, profile: str | None = None, star
 
 
 def _write(args: argparse.Namespace, track, scene) -> Path:
-    from domepilot.engine.formats import write_camera_path, write_recording, write_track
-    from domepilot.engine.formats.atomic import write_text_atomic
-    from domepilot.engine.formats.csv_track import format_json
+    from domepilot.engine.formats import (  # here: keeps domepilot --help light
+        write_camera_path,
+        write_recording,
+        write_track,
+    )
+    from domepilot.engine.formats.atomic import write_text_atomic  # here: keeps domepilot --help light
+    from domepilot.engine.formats.csv_track import format_json  # here: keeps domepilot --help light
 
     if args.format == "openspace":
         return write_recording(track, args.out, scene, follow_rotation=args.follow_rotation)
@@ -156,8 +159,6 @@ def _write(args: argparse.Namespace, track, scene) -> Path:
 
 
 def run(args: argparse.Namespace) -> int:
-    from domepilot.engine.scene import Scene
-
     check_fps(args.fps)
     check_seconds(args.hold_s, "--hold-s")
     check_time_option(args.at)

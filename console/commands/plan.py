@@ -20,6 +20,7 @@ from domepilot.console.commands._common import (
     load_profile_option,
     print_json,
 )
+from domepilot.engine.scene import Scene
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -62,8 +63,8 @@ def _human(m: float) -> str:
 def _plot_file(text: str) -> Path:
     """The file ``--plot`` writes: a name without a suffix gets ``.png`` (as matplotlib would
     add); a folder or a suffix matplotlib cannot write is an error naming the option."""
-    from domepilot.console.errors import ConsoleError
-    from domepilot.engine.optional import import_optional
+    from domepilot.console.errors import ConsoleError  # here: keeps domepilot --help light
+    from domepilot.engine.optional import import_optional  # here: keeps domepilot --help light
 
     Figure = import_optional("matplotlib.figure", "plots", "--plot").Figure
 
@@ -80,8 +81,7 @@ def _plot_file(text: str) -> Path:
 
 
 def run(args: argparse.Namespace) -> int:
-    from domepilot.engine.path import create_path
-    from domepilot.engine.scene import Scene
+    from domepilot.engine.path import create_path  # here: keeps domepilot --help light
 
     check_fps(args.fps)
     check_time_option(args.at)
@@ -91,7 +91,7 @@ def run(args: argparse.Namespace) -> int:
     path = create_path(args.spec, scene, start=camera_start(args.start, scene), profile=args.profile,
                        curve=args.curve, allow_collision=args.allow_collision)
     if plot is not None:
-        from domepilot.engine.path.report_plot import plot_path_report
+        from domepilot.engine.path.report_plot import plot_path_report  # here: keeps domepilot --help light
 
         written = plot_path_report(path, args.profile, plot)
         print(f"domepilot plan: wrote the picture to {written}", file=sys.stderr)

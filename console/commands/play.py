@@ -19,6 +19,9 @@ import argparse
 import sys
 import time
 
+from domepilot.console.commands._common import check_fps, load_profile_option
+from domepilot.engine.scene import Scene
+
 
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("play", help="run a show (the main job)",
@@ -56,13 +59,11 @@ def _say(text: str) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from domepilot.console.commands._common import check_fps, load_profile_option
-    from domepilot.console.errors import ConsoleError
-    from domepilot.console.playback import play_loop
-    from domepilot.console.runner import EventLog, ShowRunner, VirtualClock
-    from domepilot.console.show import load_show, preflight
-    from domepilot.devices.registry import check_url
-    from domepilot.engine.scene import Scene
+    from domepilot.console.errors import ConsoleError  # here: keeps domepilot --help light
+    from domepilot.console.playback import play_loop  # here: keeps domepilot --help light
+    from domepilot.console.runner import EventLog, ShowRunner, VirtualClock  # here: keeps domepilot --help light
+    from domepilot.console.show import load_show, preflight  # here: keeps domepilot --help light
+    from domepilot.devices.registry import check_url  # here: keeps domepilot --help light
 
     # The options first: a typo is reported at once, not after every flight has been planned.
     check_fps(args.fps)
@@ -89,7 +90,7 @@ def run(args: argparse.Namespace) -> int:
          f"{sum(p.duration_s for p in plans):.1f} s, profile {profile.name}, "
          f"{'virtual' if virtual else 'real-time'} clock at {fps:g} fps")
 
-    from domepilot.devices import CommandStream
+    from domepilot.devices import CommandStream  # here: keeps domepilot --help light
 
     events = EventLog(args.events)
     stream = runner = layer = view = None
@@ -117,15 +118,15 @@ def run(args: argparse.Namespace) -> int:
         events.subscribe(on_event)
         output = None
         if specs:
-            from domepilot.console.output import OutputLayer, RunnerOutput
-            from domepilot.engine.render import output_settings
+            from domepilot.console.output import OutputLayer, RunnerOutput  # here: keeps domepilot --help light
+            from domepilot.engine.render import output_settings  # here: keeps domepilot --help light
 
             layer = OutputLayer(specs, output_settings(profile, size_px=args.size), fps=fps,
                                 events=events, clock=clock, title=f"domepilot: {show.title}",
                                 vsync=not args.no_vsync).open()
             output = RunnerOutput(layer, scene, captures)
 
-        from domepilot.console.operator import EscapeGuard, start_operator_view
+        from domepilot.console.operator import EscapeGuard, start_operator_view  # here: keeps domepilot --help light
 
         # Esc is STOP, but only on a second press within 2 s (a reflex or a clicker's Esc
         # does not end the show); X stops at once.
@@ -156,8 +157,8 @@ def run(args: argparse.Namespace) -> int:
 
 def _output_specs(args: argparse.Namespace) -> list:
     """The outputs of this run: --output (and --render), else a window where a display exists."""
-    from domepilot.console.errors import ConsoleError
-    from domepilot.console.output import display_available, parse_outputs
+    from domepilot.console.errors import ConsoleError  # here: keeps domepilot --help light
+    from domepilot.console.output import display_available, parse_outputs  # here: keeps domepilot --help light
 
     texts = list(args.output) + ([args.render] if args.render else [])
     if args.headless:
@@ -180,7 +181,7 @@ def _output_specs(args: argparse.Namespace) -> list:
 
 
 def _captures(texts: list[str]) -> dict[int, str]:
-    from domepilot.console.errors import ConsoleError
+    from domepilot.console.errors import ConsoleError  # here: keeps domepilot --help light
 
     out: dict[int, str] = {}
     for text in texts:

@@ -15,6 +15,9 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from domepilot.console.commands._common import load_profile_option
+from domepilot.engine.scene import Scene
+
 
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("rehearse", help="laptop rehearsal: preview window, keyboard as the button box",
@@ -53,13 +56,11 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from domepilot.console.commands._common import load_profile_option
-    from domepilot.console.errors import ConsoleError
-    from domepilot.console.output import display_available
-    from domepilot.console.rehearse import RehearsalOptions, load_script, rehearse
-    from domepilot.console.show import load_show, preflight
-    from domepilot.devices.registry import check_url
-    from domepilot.engine.scene import Scene
+    from domepilot.console.errors import ConsoleError  # here: keeps domepilot --help light
+    from domepilot.console.output import display_available  # here: keeps domepilot --help light
+    from domepilot.console.rehearse import RehearsalOptions, load_script, rehearse  # here: keeps domepilot --help light
+    from domepilot.console.show import load_show, preflight  # here: keeps domepilot --help light
+    from domepilot.devices.registry import check_url  # here: keeps domepilot --help light
 
     if args.size is not None and not 64 <= args.size <= 4096:
         raise ConsoleError(f"--size must be 64 to 4096 px, got {args.size}")
@@ -99,7 +100,7 @@ def run(args: argparse.Namespace) -> int:
 
 def _screenshots(texts: list[str]) -> tuple[Path | None, dict[int, Path]]:
     """``--screenshot FILE`` (at the end, at most one) and ``--screenshot N:FILE`` (after frame N)."""
-    from domepilot.console.errors import ConsoleError
+    from domepilot.console.errors import ConsoleError  # here: keeps domepilot --help light
 
     end: Path | None = None
     at: dict[int, Path] = {}

@@ -11,7 +11,16 @@ import argparse
 import sys
 from pathlib import Path
 
+from domepilot.console.commands._common import (
+    check_fps,
+    check_out_folder,
+    check_range,
+    check_seconds,
+    load_profile_option,
+)
 from domepilot.engine.profile import PROJECTIONS
+from domepilot.engine.scene import Scene
+from domepilot.limits import MAX_RENDER_WORKERS
 
 VIDEO_NAME = "frames"   # an mp4 render is DIR/frames.mp4
 
@@ -50,8 +59,8 @@ def _refuse_earlier_output(out: Path, fmt: str, wanted: range) -> None:
     """ConsoleError when ``out`` holds frames of ``wanted`` (or the video) from an earlier render:
     they would be replaced without a word. ``--overwrite`` replaces them; ``--frames`` renders
     only the missing ones (a resume)."""
-    from domepilot.console.errors import ConsoleError
-    from domepilot.engine.render.output import frame_name
+    from domepilot.console.errors import ConsoleError  # here: keeps domepilot --help light
+    from domepilot.engine.render.output import frame_name  # here: keeps domepilot --help light
 
     if not out.is_dir():
         return
@@ -69,20 +78,15 @@ def _refuse_earlier_output(out: Path, fmt: str, wanted: range) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from domepilot.console.commands._common import (
-        check_fps,
-        check_out_folder,
-        check_range,
-        check_seconds,
-        load_profile_option,
+    from domepilot.console.errors import ConsoleError  # here: keeps domepilot --help light
+    from domepilot.console.output import OutputLayer, OutputSpec  # here: keeps domepilot --help light
+    from domepilot.console.show import load_show, preflight  # here: keeps domepilot --help light
+    from domepilot.console.timeline import show_frames  # here: keeps domepilot --help light
+    from domepilot.engine.render import (  # here: keeps domepilot --help light
+        FrameView,
+        output_settings,
+        parse_frame_range,
     )
-    from domepilot.console.errors import ConsoleError
-    from domepilot.console.output import OutputLayer, OutputSpec
-    from domepilot.console.show import load_show, preflight
-    from domepilot.console.timeline import show_frames
-    from domepilot.engine.render import FrameView, output_settings, parse_frame_range
-    from domepilot.engine.scene import Scene
-    from domepilot.limits import MAX_RENDER_WORKERS
 
     # The options first: a typo is reported at once, not after every flight has been planned.
     if args.size is not None and args.size < 16:
@@ -109,7 +113,7 @@ def run(args: argparse.Namespace) -> int:
           file=sys.stderr)
 
     if cluster is not None:
-        from domepilot.console.farm.cli import render_frames_on_cluster
+        from domepilot.console.farm.cli import render_frames_on_cluster  # here: keeps domepilot --help light
 
         return render_frames_on_cluster(args, cluster, frames, wanted, settings, show.time, fps)
 
@@ -140,10 +144,10 @@ def _cluster_option(args: argparse.Namespace):
     """``--cluster`` parsed and Dask imported (exit 2 with the install hint), or None."""
     if args.cluster is None:
         if args.chunk_frames is not None:
-            from domepilot.console.errors import ConsoleError
+            from domepilot.console.errors import ConsoleError  # here: keeps domepilot --help light
 
             raise ConsoleError("--chunk-frames needs --cluster")
         return None
-    from domepilot.console.farm.cli import cluster_option
+    from domepilot.console.farm.cli import cluster_option  # here: keeps domepilot --help light
 
     return cluster_option(args.cluster, args.chunk_frames)

@@ -6,7 +6,8 @@ import argparse
 
 import numpy as np
 
-from domepilot.console.commands._common import add_scene_option, add_time_option, print_json
+from domepilot.console.commands._common import add_scene_option, add_time_option, check_time_option, print_json
+from domepilot.engine.scene import Scene
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -31,9 +32,6 @@ def _human_distance(m: float) -> str:
 
 
 def run(args: argparse.Namespace) -> int:
-    from domepilot.console.commands._common import check_time_option
-    from domepilot.engine.scene import Scene
-
     check_time_option(args.at)
     scene = Scene.default(at=args.at, scene_file=args.scene)
     doc = scene.to_json()

@@ -17,6 +17,8 @@ import math
 import sys
 from pathlib import Path
 
+from domepilot.console.commands._common import load_profile_option
+
 
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("testpattern", help="the projector alignment picture for a display profile",
@@ -39,7 +41,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def output_path(out: str | None, profile_name: str) -> Path:
     """The PNG file to write for ``--output`` (checked before anything is drawn)."""
-    from domepilot.console.errors import ConsoleError
+    from domepilot.console.errors import ConsoleError  # here: keeps domepilot --help light
 
     default_name = f"testpattern-{Path(profile_name).name}.png"
     if out is None:
@@ -58,10 +60,9 @@ def output_path(out: str | None, profile_name: str) -> Path:
 
 
 def run(args: argparse.Namespace) -> int:
-    from domepilot.console.commands._common import load_profile_option
-    from domepilot.console.errors import ConsoleError
-    from domepilot.engine.render import RenderSettings
-    from domepilot.engine.render.testpattern import alignment_picture_for
+    from domepilot.console.errors import ConsoleError  # here: keeps domepilot --help light
+    from domepilot.engine.render import RenderSettings  # here: keeps domepilot --help light
+    from domepilot.engine.render.testpattern import alignment_picture_for  # here: keeps domepilot --help light
 
     profile = load_profile_option(args.profile, option="PROFILE")
     if profile.projection != "fisheye":
@@ -71,7 +72,7 @@ def run(args: argparse.Namespace) -> int:
         raise ConsoleError(f"--size: must be 16..16384 px, got {args.size}")
     window = None
     if args.output is not None and (args.output == "window" or args.output.startswith("window:")):
-        from domepilot.console.output import display_available, parse_output
+        from domepilot.console.output import display_available, parse_output  # here: keeps domepilot --help light
 
         window = parse_output(args.output, "--output")
         if not display_available():
@@ -85,7 +86,7 @@ def run(args: argparse.Namespace) -> int:
     image = alignment_picture_for(settings, profile.name)
     height, width = image.shape[:2]
     if window is not None:
-        from domepilot.console.output.still import show_still
+        from domepilot.console.output.still import show_still  # here: keeps domepilot --help light
 
         # A window that cannot open is an OutputError (exit 1): the display, not the input.
         why = show_still(window, image, title=f"domepilot testpattern: {profile.name}",
@@ -96,8 +97,8 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _write_png(path: Path, image, name: str) -> int:
-    from domepilot.console.errors import ConsoleError
-    from domepilot.engine.render._encoder import encode
+    from domepilot.console.errors import ConsoleError  # here: keeps domepilot --help light
+    from domepilot.engine.render._encoder import encode  # here: keeps domepilot --help light
 
     height, width = image.shape[:2]
     try:
