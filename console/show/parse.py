@@ -16,13 +16,22 @@ from typing import Any
 
 import numpy as np
 
+from domepilot import shows
 from domepilot.console.errors import ShowFileError
 from domepilot.console.show.lines import LineIndex
 from domepilot.console.show.model import Cue, Show, StopSpec, Until, Waypoint
-from domepilot.engine.errors import EngineError
+from domepilot.engine.behaviors import BEHAVIORS, BehaviorParamError, check_behavior
+from domepilot.engine.ephemeris import range_problem
+from domepilot.engine.errors import EngineError, NavigationStateError, SpecError, TimeFormatError
+from domepilot.engine.formats.errors import ExtentError
+from domepilot.engine.formats.navigation import check_extent
+from domepilot.engine.formats.recorded_flight import recording_end_anchor
 from domepilot.engine.formats.text import read_utf8
-from domepilot.engine.navstate import MAX_DISTANCE_M
+from domepilot.engine.navstate import MAX_DISTANCE_M, NavigationState
+from domepilot.engine.path.curves import DEFAULT_CURVE, get_curve
 from domepilot.engine.path.spec import MAX_FLIGHT_S, MAX_STOP_S, Instruction
+from domepilot.engine.profile import ProfileError, load_profile
+from domepilot.engine.timeutil import parse_time
 from domepilot.limits import MAX_EASE_S, MAX_TIME_RATE, MIN_OFFSET_M, MIN_TIME_STEP_S
 from domepilot.userfile import load_toml
 from domepilot.values import is_real, is_vec3
@@ -47,7 +56,6 @@ def resolve_show(name_or_path: str | Path) -> Path:
         raise ShowFileError(str(p), "is a folder, not a show file (give the .toml file in it)")
     if p.exists():
         return p   # a FIFO or a device too: the reader refuses it, saying what it is
-    from domepilot import shows
     found = shows.resolve(str(name_or_path))
     if found is not None:
         return found
@@ -186,8 +194,6 @@ class _Parser:
         return Show(file=self.path, cues=cues, **kw)
 
     def profile(self, value: Any) -> str:
-        from domepilot.engine.profile import ProfileError, load_profile
-
         name = self.text(value, None, "profile", "a display profile name or file")
         try:
             load_profile(name)
@@ -196,9 +202,6 @@ class _Parser:
         return name
 
     def curve(self, value: Any, cue: int | None, key: str) -> str:
-        from domepilot.engine.errors import SpecError
-        from domepilot.engine.path.curves import get_curve
-
         try:
             get_curve(value, "curve")
         except SpecError as exc:
@@ -206,10 +209,6 @@ class _Parser:
         return value
 
     def time(self, value: Any) -> str | float:
-        from domepilot.engine.ephemeris import range_problem
-        from domepilot.engine.errors import TimeFormatError
-        from domepilot.engine.timeutil import parse_time
-
         if isinstance(value, bool) or not isinstance(value, (str, int, float)):
             raise self.error("must be ISO-8601 UTC text or J2000 TDB seconds", None, "time")
         try:
@@ -222,13 +221,7 @@ class _Parser:
         return value
 
     def navigation_state(self, value: Any, cue: int | None, key: str):
-        from domepilot.engine.errors import NavigationStateError
-        from domepilot.engine.navstate import NavigationState
-
         self.table(value, cue, key, "a navigation state: Anchor, Position, ...")
-        from domepilot.engine.formats.errors import ExtentError
-        from domepilot.engine.formats.navigation import check_extent
-
         try:
             state = NavigationState.from_dict(value, "navigation state")
         except NavigationStateError as exc:
@@ -302,8 +295,6 @@ class _Parser:
     def recording(self, value: Any, i: int) -> tuple[Path, str]:
         """A recorded flight's file (relative to the show file) and the node it ends at; the file
         is read here, so a show with a bad recording is refused before anything plays."""
-        from domepilot.engine.formats.recorded_flight import recording_end_anchor
-
         text = self.text(value, i, "flight.recording", "the name of a recording file (.osrectxt, .osrec, "
                                                          ".gsc, .csv or .json)")
         p = Path(text)
@@ -318,8 +309,6 @@ class _Parser:
     def one_motion(waypoints: tuple[Waypoint, ...], curve: str | None) -> bool:
         """Several waypoints pass in one motion when the curve can (the default Comfort) and no
         waypoint asks for a segment of its own (its own duration_s or curve)."""
-        from domepilot.engine.path.curves import DEFAULT_CURVE, get_curve
-
         if len(waypoints) < 2 or any(w.own_segment for w in waypoints):
             return False
         return bool(get_curve(curve or DEFAULT_CURVE).accepts_waypoints)
@@ -398,8 +387,6 @@ class _Parser:
         return Waypoint(Instruction(0, prefix.rstrip("."), target_type, **kw))
 
     def stop(self, s: dict, cue: int | None, prefix: str, default: StopSpec) -> StopSpec:
-        from domepilot.engine.behaviors import BEHAVIORS, BehaviorParamError, check_behavior
-
         behavior = s.get("behavior", default.behavior)
         if not isinstance(behavior, str) or behavior not in BEHAVIORS:
             close = difflib.get_close_matches(str(behavior), list(BEHAVIORS), n=1)

@@ -13,16 +13,19 @@ from typing import Any
 import numpy as np
 
 from domepilot.console.show.model import SPEC_SOURCE, Cue, RecordedFlight, Show
+from domepilot.engine import path as engine_path  # create_path looked up per call: tests count the calls
 from domepilot.engine.camera import Pose
+from domepilot.engine.formats.recorded_flight import joined_path, last_pose, read_any_track
+from domepilot.engine.navstate import NavigationState
+from domepilot.engine.path.build import share_duration
 from domepilot.engine.path.spec import Instruction, PathSpec
+from domepilot.engine.path.waypoints import default_waypoint, home_waypoint
+from domepilot.engine.profile import load_profile
 
 
 def start_pose(show: Show, scene) -> Pose:
     """The camera pose at the show's start: its navigation state, its start node's default view,
     or Earth from its day side."""
-    from domepilot.engine.navstate import NavigationState
-    from domepilot.engine.path.waypoints import default_waypoint, home_waypoint
-
     if isinstance(show.start, NavigationState):
         return show.start.to_pose(scene, where="start_state")
     home = home_waypoint(scene)
@@ -41,14 +44,11 @@ def plan_cue(cue: Cue, scene, start: Pose, profile: Any, default_curve: str | No
     A flight no construction keeps clear of a body is returned (a live show never stops); its
     report says so and the preflight (``check``) fails it.
     """
-    from domepilot.engine.path import create_path
-    from domepilot.engine.path.build import share_duration
-
     if cue.recording is not None:
         return _plan_recorded(cue, scene, start, profile, default_curve, last_only)
     spec = cue.path_spec(last_only=last_only)
     assert isinstance(spec, PathSpec)     # a recorded flight went above
-    path = create_path(spec, scene, start=start, profile=profile, curve=default_curve,
+    path = engine_path.create_path(spec, scene, start=start, profile=profile, curve=default_curve,
                        allow_collision=True)
     if cue.duration_s is not None and not last_only and len(path.segments) > 1:
         # The segments keep their geometry; only their motions are retimed to the shares.
@@ -59,17 +59,13 @@ def plan_cue(cue: Cue, scene, start: Pose, profile: Any, default_curve: str | No
 def _plan_recorded(cue: Cue, scene, start: Pose, profile: Any, default_curve: str | None, last_only: bool):
     """A recorded flight: the recording, after a planned flight to its first pose when the camera
     is elsewhere; BACK (``last_only``) flies straight to the recording's last pose."""
-    from domepilot.engine.formats.recorded_flight import joined_path, last_pose, read_any_track
-    from domepilot.engine.navstate import NavigationState
-    from domepilot.engine.path import create_path
-
     assert cue.recording is not None     # the caller checked
     track = read_any_track(cue.recording, scene)
     curve = cue.curve or default_curve
     if last_only:
         end = NavigationState.from_pose(last_pose(track, scene), scene, track.anchor[-1])
         back = Instruction(0, f"{SPEC_SOURCE}: Instructions[0]", "NavigationState", navigation_state=end)
-        return create_path(back, scene, start=start, profile=profile, curve=curve)
+        return engine_path.create_path(back, scene, start=start, profile=profile, curve=curve)
     return joined_path(track, scene, start, profile, curve)
 
 
@@ -104,8 +100,6 @@ class PlannedFlight:
 def plan_flight(cue: Cue, scene, start: Pose, profile: Any, default_curve: str | None = None,
                 last_only: bool = False) -> PlannedFlight:
     """:func:`plan_cue` with what it was planned from (``profile`` loaded when it is a name)."""
-    from domepilot.engine.profile import load_profile
-
     profile = load_profile(profile)
     path = plan_cue(cue, scene, start, profile, default_curve, last_only)
     start_copy = Pose(np.array(start.position, dtype=float), start.rotation, start.anchor)

@@ -14,8 +14,9 @@ from dataclasses import dataclass, field
 from domepilot.console.errors import ShowFileError
 from domepilot.console.show.lines import LineIndex
 from domepilot.console.show.model import Cue, Show
-from domepilot.console.show.planning import PlannedFlight
+from domepilot.console.show.planning import PlannedFlight, plan_flight, start_pose
 from domepilot.engine.errors import EngineError, NodeNotFoundError
+from domepilot.engine.formats.recorded_flight import recording_report
 from domepilot.engine.formats.text import read_utf8
 
 
@@ -74,8 +75,6 @@ def check_targets(show: Show, scene) -> None:
 
 def preflight(show: Show, scene, profile) -> list[CuePlan]:
     """Check targets, then plan every cue in order; returns the plans (one per cue)."""
-    from domepilot.console.show.planning import plan_flight, start_pose
-
     check_targets(show, scene)
     plans: list[CuePlan] = []
     pose = start_pose(show, scene)
@@ -87,8 +86,6 @@ def preflight(show: Show, scene, profile) -> list[CuePlan]:
         path = flight.path
         report = None
         if cue.recording is not None:
-            from domepilot.engine.formats.recorded_flight import recording_report
-
             report = recording_report(path, flight.profile)
             if report["collision_bodies"]:
                 raise _error(show, cue, "flight.recording",
