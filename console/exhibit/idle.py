@@ -14,13 +14,16 @@ from typing import Any
 
 from domepilot.console.errors import ShowFileError
 from domepilot.console.exhibit.schedule import IDLE_TARGET_KEY, IdleBehaviour, Schedule
+from domepilot.engine.behaviors import BehaviorContext, BehaviorParamError, start_behavior
 from domepilot.engine.camera import Pose
+from domepilot.engine.errors import NodeNotFoundError
+from domepilot.engine.path.waypoints import default_waypoint, home_waypoint
+from domepilot.engine.profile import load_profile
+from domepilot.engine.scene import Scene
 
 
 def scene_now(wall: dt.datetime | None = None):
     """The built-in scene at the wall time ``wall`` (aware; default now), for the idle sky."""
-    from domepilot.engine.scene import Scene
-
     t = (wall or dt.datetime.now(dt.UTC)).astimezone(dt.UTC)
     return Scene.default(at=t.strftime("%Y-%m-%dT%H:%M:%SZ"))
 
@@ -33,9 +36,6 @@ class IdleMotion:
     """
 
     def __init__(self, idle: IdleBehaviour, scene: Any, profile: Any) -> None:
-        from domepilot.engine.behaviors import BehaviorContext, start_behavior
-        from domepilot.engine.path.waypoints import default_waypoint, home_waypoint
-
         if idle.behavior is None:
             raise ValueError("IdleMotion needs a behaviour name")
         self.scene = scene
@@ -61,10 +61,6 @@ def check_idle(schedule: Schedule, profile: Any = None, scene: Any = None) -> No
     idle = schedule.idle
     if idle.behavior is None:
         return
-    from domepilot.engine.behaviors import BehaviorParamError
-    from domepilot.engine.errors import NodeNotFoundError
-    from domepilot.engine.profile import load_profile
-
     scene = scene if scene is not None else scene_now()
     f = str(schedule.path)
     try:

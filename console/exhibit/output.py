@@ -15,7 +15,11 @@ from pathlib import Path
 from typing import Any, Protocol
 
 from domepilot.console.errors import OutputError
+from domepilot.console.exhibit.quiet import fit_still
+from domepilot.console.output import OutputLayer, OutputSpec, parse_outputs
 from domepilot.engine.camera import Pose
+from domepilot.engine.profile import load_profile
+from domepilot.engine.render import FrameView, output_settings
 
 
 @dataclass(frozen=True, eq=False)
@@ -68,10 +72,6 @@ class RenderOutput:
     def __init__(self, profile: Any, *, fps: float, out_dir: str | Path | None = None,
                  size_px: int | None = None, fmt: str = "png", outputs: tuple[str, ...] = (),
                  log_event: Callable[[str, dict], None] | None = None) -> None:
-        from domepilot.console.output import OutputLayer, OutputSpec, parse_outputs
-        from domepilot.engine.profile import load_profile
-        from domepilot.engine.render import output_settings
-
         prof = load_profile(profile)
         specs = parse_outputs(list(outputs), "--output")
         if out_dir:
@@ -91,8 +91,6 @@ class RenderOutput:
         return self.layer._renderer_for_now() if self.layer is not None else None
 
     def write(self, frame: OutputFrame) -> None:
-        from domepilot.engine.render import FrameView
-
         if self.layer is None:
             raise OutputError("the exhibit output is closed")
         if frame.still is not None:
@@ -107,8 +105,6 @@ class RenderOutput:
     def _fit(self, still: Any) -> Any:
         """``still`` fitted to the layer's frame, computed once per image."""
         if self._fitted is None or self._fitted[0] is not still:
-            from domepilot.console.exhibit.quiet import fit_still
-
             assert self.layer is not None
             self._fitted = (still, fit_still(still, self.layer.settings))
         return self._fitted[1]

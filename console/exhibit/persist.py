@@ -10,11 +10,12 @@ import json
 from pathlib import Path
 from typing import Any
 
+from domepilot.engine.formats.atomic import write_text_atomic
+from domepilot.userfile import load_json, read_text
+
 
 def atomic_write_json(path: str | Path, document: Any) -> None:
     """Replace ``path`` with ``document`` as JSON, atomically (parent folders created)."""
-    from domepilot.engine.formats.atomic import write_text_atomic
-
     write_text_atomic(path, json.dumps(document, indent=2, sort_keys=True) + "\n", make_folder=True)
 
 
@@ -30,8 +31,6 @@ def read_json(path: str | Path) -> Any | None:
     """The JSON document at ``path``, or None when it is missing. DamagedFile (naming the file and
     the problem) when it is unreadable, not a regular file, too large, not JSON or nested too deep:
     the caller logs it, since a damaged state file must not stop an exhibit from starting."""
-    from domepilot.userfile import load_json, read_text
-
     p = Path(path)
     if not p.exists() and not p.is_symlink():
         return None

@@ -52,9 +52,11 @@ from domepilot.console.exhibit.output import FrameOutput, OutputFactory, OutputF
 from domepilot.console.exhibit.player import PartReport, PlayerStatus, ShowUnavailable
 from domepilot.console.exhibit.schedule import IdleBehaviour
 from domepilot.console.exhibit.showcache import LoadedShow, ShowCache
+from domepilot.console.runner import EventLog, ShowRunner, State
 from domepilot.devices.commands import CommandKind
 from domepilot.engine.easing import smootherstep
 from domepilot.engine.errors import EngineError
+from domepilot.engine.profile import load_profile
 
 log = logging.getLogger("exhibit")
 
@@ -205,8 +207,6 @@ class RunnerPlayer:
     # -- motion ---------------------------------------------------------------------------------
 
     def _advance(self, now_s: float, dt_s: float) -> PlayerStatus:
-        from domepilot.console.runner import State
-
         if self.mode == "show":
             frame = self.runner.tick(now_s)
             self._view = (self.runner.scene, frame.pose, frame.t_tdb_s)
@@ -243,8 +243,6 @@ class RunnerPlayer:
         return PlayerStatus("dark", "dark")
 
     def _tick_idle_show(self, now_s: float) -> None:
-        from domepilot.console.runner import State
-
         frame = self.runner.tick(now_s)
         self._view = (self.runner.scene, frame.pose, frame.t_tdb_s)
         self._runner_fade = frame.fade
@@ -267,8 +265,6 @@ class RunnerPlayer:
     def _start_runner(self, loaded: LoadedShow, cue: int, now_s: float, *, lamps: bool = False):
         """A runner for ``loaded`` from cue ``cue``, its first GO given. With ``lamps`` its
         state changes from that GO on are kept for the controllers (:attr:`PlayerStatus.passed`)."""
-        from domepilot.console.runner import EventLog, ShowRunner
-
         show = loaded.from_cue(cue)
         events = EventLog(keep=False)   # weeks of shows: nothing kept in memory
         events.subscribe(self._on_event)
@@ -320,8 +316,6 @@ class RunnerPlayer:
         self._runner_fade = 0.0
 
     def _idle_profile(self) -> Any:
-        from domepilot.engine.profile import load_profile
-
         return load_profile(self.profile if self.profile is not None else DEFAULT_IDLE_PROFILE)
 
     def _check_open(self) -> None:
@@ -412,8 +406,6 @@ class RunnerPlayer:
 def _lamp_state(runner: Any) -> str:
     """The state the controllers are told: ``standby`` wherever only a GO moves the show on (as
     ``domepilot play`` tells them), else the runner's state."""
-    from domepilot.console.runner import State
-
     if runner.awaiting_go and runner.state is not State.FINISHED:
         return "standby"
     return str(runner.state.value)

@@ -45,6 +45,8 @@ from typing import Any
 import numpy as np
 
 from domepilot.console.errors import ShowFileError
+from domepilot.console.exhibit.quiet import load_still
+from domepilot.engine.behaviors import BehaviorParamError, check_behavior, get_behavior
 from domepilot.engine.formats.text import read_utf8
 from domepilot.limits import CRON_HORIZON_DAYS, MAX_EVERY_MIN, MAX_SCHEDULE_DELAY_S
 from domepilot.userfile import load_toml
@@ -242,8 +244,6 @@ def parse_schedule(raw: dict[str, Any], path: Path) -> Schedule:
                                 key=f"{k}.until")
         image_path = image = None
         if "image" in q:
-            from domepilot.console.exhibit.quiet import load_still
-
             if not isinstance(q["image"], str) or not q["image"].strip():
                 raise ShowFileError(f, "expected the file name of a PNG or JPEG image, relative "
                                        "to the schedule", key=f"{k}.image")
@@ -365,8 +365,6 @@ def _check_idle_behaviour(name: str, options: dict[str, Any], f: str) -> None:
     the behaviour. Whether the target exists is checked against the scene when the exhibit
     starts (:func:`console.exhibit.idle.check_idle_target`).
     """
-    from domepilot.engine.behaviors import BehaviorParamError, check_behavior, get_behavior
-
     try:
         get_behavior(name, "idle.behavior")
     except BehaviorParamError as exc:

@@ -20,8 +20,17 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from domepilot.console.errors import ConsoleError
 from domepilot.console.exhibit.player import ShowUnavailable
+from domepilot.console.runner.handover import EXACT, fits
+from domepilot.console.show import load_show, preflight
+from domepilot.console.show.model import Until
+from domepilot.console.show.planning import plan_cue, start_pose
 from domepilot.engine.camera import Pose
+from domepilot.engine.errors import EngineError
+from domepilot.engine.navstate import NavigationState
+from domepilot.engine.profile import load_profile
+from domepilot.engine.scene import Scene
 
 log = logging.getLogger("exhibit")
 
@@ -47,10 +56,6 @@ class LoadedShow:
         stops count as zero length (how long they waited is not known). A flight the preflight
         planned from the same pose at the same time is taken from it, not planned again.
         """
-        from domepilot.console.runner.handover import EXACT, fits
-        from domepilot.console.show.model import Until
-        from domepilot.console.show.planning import plan_cue, start_pose
-
         show = self.show
         if not self._ends:
             pose, t = start_pose(show, self.scene), self.scene.t_tdb_s
@@ -79,8 +84,6 @@ class LoadedShow:
 
         Cues are renumbered from 0; the caller adds ``cue`` back to the runner's cue index.
         """
-        from domepilot.engine.navstate import NavigationState
-
         show = self.show
         if cue <= 0:
             return show
@@ -123,12 +126,6 @@ class ShowCache:
         return loaded
 
     def _load(self, p: Path) -> LoadedShow:
-        from domepilot.console.errors import ConsoleError
-        from domepilot.console.show import load_show, preflight
-        from domepilot.engine.errors import EngineError
-        from domepilot.engine.profile import load_profile
-        from domepilot.engine.scene import Scene
-
         try:
             show = load_show(p)
             profile = load_profile(self.profile if self.profile is not None else show.profile)
