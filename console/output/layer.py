@@ -23,7 +23,12 @@ from typing import Any
 import numpy as np
 
 from domepilot.console.errors import OutputError
+from domepilot.console.output.sinks import open_sink
 from domepilot.console.output.spec import OutputSpec
+from domepilot.console.output.still import StillTexture
+from domepilot.console.output.window import LiveWindow
+from domepilot.engine.render import FrameView, Renderer
+from domepilot.engine.render.output import run_frames
 
 
 @dataclass
@@ -130,8 +135,6 @@ class OutputLayer:
             if self._window_factory is not None:
                 window = self._window_factory(spec, title=self.title, vsync=self.vsync)
             else:
-                from domepilot.console.output.window import LiveWindow
-
                 window = LiveWindow(spec, title=self.title, vsync=self.vsync)
             window.open()
             slot.part = window
@@ -141,8 +144,6 @@ class OutputLayer:
                       screen_px=list(window.screen_px) if window.screen_px else None,
                       vsync=window.vsync, readback=self._sinks_wanted())
         else:
-            from domepilot.console.output.sinks import open_sink
-
             slot.part = open_sink(spec, fps=self.fps, size_px=self.image_px, fmt=self.folder_format,
                                   workers=self.workers, first_index=self.first_index if first else self._index,
                                   attempt=slot.attempts)
@@ -232,8 +233,6 @@ class OutputLayer:
     def _renderer_for_now(self) -> Any:
         """The renderer in the window's context when a window is up, else a headless one when
         a sink is up, else None (nothing needs pixels)."""
-        from domepilot.engine.render import Renderer
-
         window = self.window
         if window is not None:
             if self._renderer is None or self._renderer_ctx is not window.ctx:
@@ -309,8 +308,6 @@ class OutputLayer:
             raise OutputError(f"a still picture must be {w} x {h} px (RGB), got {image.shape}")
         window = self.window
         if window is not None:
-            from domepilot.console.output.still import StillTexture
-
             self._still = self._still or StillTexture()
             try:
                 self._drawn = self._still.fbo_for(window.ctx, image)
@@ -384,8 +381,6 @@ class OutputLayer:
                       progress: bool = True, label: str = "rendering") -> int:
         """Show ``view_for_index(i)`` for each frame index (offline); a rich progress bar on
         stderr when ``progress``. Returns the number of frames shown."""
-        from domepilot.engine.render.output import run_frames  # engine.render loads on first use (GL)
-
         return run_frames(frames, lambda i: self.show(i, view_for_index(i)), progress, label)
 
     def grab_screen(self, path: str) -> bool:
@@ -436,8 +431,6 @@ def frame_view(scene: Any, frame: Any) -> Any:
     """The engine.render.FrameView of a runner frame (None for a black one)."""
     if frame is None or frame.pose is None or frame.fade >= 1.0:
         return None
-    from domepilot.engine.render import FrameView
-
     return FrameView.from_scene(scene, frame.pose, frame.t_tdb_s, fade=frame.fade)
 
 

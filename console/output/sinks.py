@@ -19,6 +19,8 @@ import numpy as np
 
 from domepilot.console.errors import OutputError
 from domepilot.console.output.spec import OutputSpec
+from domepilot.engine.optional import import_optional
+from domepilot.engine.render import FrameWriter
 
 
 class FileSink:
@@ -30,8 +32,6 @@ class FileSink:
 
     def __init__(self, spec: OutputSpec, *, fps: float, fmt: str = "png", workers: int = 2,
                  first_index: int = 0, attempt: int = 0) -> None:
-        from domepilot.engine.render import FrameWriter
-
         self.spec, self.label = spec, spec.label
         path = Path(spec.path or ".")
         if spec.kind == "video":
@@ -60,8 +60,6 @@ class StreamSink:
     time for."""
 
     def __init__(self, spec: OutputSpec, *, fps: float, size_px: tuple[int, int]) -> None:
-        from domepilot.engine.optional import import_optional
-
         ffmpeg = import_optional("imageio_ffmpeg", "live", "stream output").get_ffmpeg_exe()
         self.spec, self.label, self.where = spec, spec.label, spec.url
         w, h = size_px

@@ -25,6 +25,8 @@ from typing import Any
 
 from domepilot.console.errors import OutputError
 from domepilot.console.output.spec import OutputSpec
+from domepilot.engine.optional import import_optional
+from domepilot.engine.render.context import gl_function, is_software_renderer
 
 _GL_READ_FRAMEBUFFER = 0x8CA8
 _GL_DRAW_FRAMEBUFFER = 0x8CA9
@@ -127,8 +129,6 @@ class LiveWindow:
         # A fullscreen output must not minimise when the operator's console takes the focus.
         os.environ.setdefault("SDL_VIDEO_MINIMIZE_ON_FOCUS_LOSS", "0")
         os.environ.setdefault("SDL_VIDEO_X11_FORCE_EGL", "1")     # see _EGLCurrent
-        from domepilot.engine.optional import import_optional
-
         pg = import_optional("pygame", "live", "the live window output")
         self.pg = pg
         try:
@@ -174,13 +174,9 @@ class LiveWindow:
                              f"{display})") from None
         self.size_px = tuple(pg.display.get_window_size())
         self.gl_renderer = str(self.ctx.info["GL_RENDERER"])
-        from domepilot.engine.render.context import is_software_renderer
-
         # A software rasteriser's swap never waits for a refresh (see the module's docstring).
         self.software = is_software_renderer(self.gl_renderer)
         self.vsync = accepted and not self.software
-        from domepilot.engine.render.context import gl_function
-
         self._bind = gl_function(self.ctx, "glBindFramebuffer", None, ctypes.c_uint, ctypes.c_uint)
         self._blit = gl_function(self.ctx, "glBlitFramebuffer", None, *([ctypes.c_int] * 8),
                                  ctypes.c_uint, ctypes.c_uint)
