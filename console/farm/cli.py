@@ -6,6 +6,7 @@ import argparse
 import sys
 from typing import Any
 
+from domepilot.console.commands.render import VIDEO_NAME
 from domepilot.console.errors import FarmError
 from domepilot.console.farm.client import render_on_cluster, require_dask
 from domepilot.console.farm.plan import ClusterSpec, parse_cluster
@@ -23,8 +24,6 @@ def cluster_option(text: str, chunk_frames: int | None) -> ClusterSpec:
 def render_frames_on_cluster(args: argparse.Namespace, spec: ClusterSpec, frames: list, wanted: range,
                              settings: Any, scene_at: Any, fps: float) -> int:
     """Render ``wanted`` on the cluster; prints what was done to stderr; returns the exit status."""
-    from domepilot.console.commands.render import VIDEO_NAME
-
     def log(msg: str) -> None:
         print(f"domepilot render: {msg}", file=sys.stderr)
 

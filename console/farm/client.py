@@ -26,7 +26,10 @@ from typing import Any
 from domepilot.console.errors import FarmError, FarmRunError
 from domepilot.console.farm import manifest
 from domepilot.console.farm.job import RenderJob, job_key, renderer_version, timeline_from_frames
+from domepilot.console.farm.mux import mux_mp4
 from domepilot.console.farm.plan import ClusterSpec, chunk_frames, split_runs
+from domepilot.engine.errors import MissingExtraError
+from domepilot.engine.optional import import_optional
 
 RETRIES = 2                   # re-runs of a range whose task raised (a full disk, a GL fault)
 CONNECT_TIMEOUT_S = 20.0
@@ -36,9 +39,6 @@ MANIFEST_EVERY_S = 5.0
 
 def require_dask() -> Any:
     """``distributed``, or FarmError (exit 2) saying what to install."""
-    from domepilot.engine.errors import MissingExtraError
-    from domepilot.engine.optional import import_optional
-
     try:
         return import_optional("distributed", "farm", "render --cluster")
     except MissingExtraError as exc:
@@ -100,7 +100,7 @@ def render_on_cluster(spec: ClusterSpec, frames: list, wanted: range, settings: 
     :class:`FarmSummary`; raises FarmError (bad option, no scheduler) or FarmRunError.
     """
     distributed = require_dask()
-    from domepilot.console.farm.worker import PLUGIN_NAME, FarmPlugin, render_range
+    from domepilot.console.farm.worker import PLUGIN_NAME, FarmPlugin, render_range  # here: distributed only when used
 
     log = log or (lambda msg: print(f"domepilot render: {msg}", file=sys.stderr))
     t_start = time.perf_counter()
@@ -130,8 +130,6 @@ def render_on_cluster(spec: ClusterSpec, frames: list, wanted: range, settings: 
     if missing:
         raise FarmRunError(f"{len(missing)} frames were not rendered (first: {missing[0]})")
     if fmt == "mp4":
-        from domepilot.console.farm.mux import mux_mp4
-
         summary.video = mux_mp4(out, wanted, fps, video_name)
     summary.wall_s = time.perf_counter() - t_start
     return summary

@@ -22,6 +22,9 @@ from typing import Any
 
 import numpy as np
 
+import domepilot
+import domepilot.engine.render as render_pkg
+
 JOB_FORMAT = 1   # the manifest's layout; a change makes earlier manifests unreadable on purpose
 
 
@@ -78,9 +81,6 @@ def job_key(settings: Any, fmt: str, scene_at: Any, timeline: tuple[FrameSpec, .
 def renderer_version() -> str:
     """``VERSION+DIGEST``: the installed domepilot version and 12 hex digits of a SHA-256 over
     the render package's Python sources and shaders (the code that decides a frame's pixels)."""
-    import domepilot
-    import domepilot.engine.render as render_pkg
-
     root = Path(render_pkg.__file__).resolve().parent
     h = hashlib.sha256()
     for path in sorted(p for p in root.rglob("*") if p.is_file() and p.suffix in (".py", ".vert", ".frag", ".glsl")):

@@ -23,6 +23,8 @@ import uuid
 from pathlib import Path
 from typing import Any
 
+from domepilot.engine.render.output import frame_name
+
 RECORD_DIR = ".farm"
 MANIFEST_NAME = "manifest.json"
 PART_SUFFIX = ".farm-part"     # temporary files; a killed writer may leave one, the client removes them
@@ -30,8 +32,6 @@ PART_SUFFIX = ".farm-part"     # temporary files; a killed writer may leave one,
 
 def frame_file(index: int, fmt: str) -> str:
     """The frame's file name (the same as ``domepilot render`` in-process writes)."""
-    from domepilot.engine.render.output import frame_name
-
     return frame_name(index, fmt)
 
 

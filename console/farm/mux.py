@@ -12,15 +12,14 @@ import subprocess
 from pathlib import Path
 
 from domepilot.console.errors import FarmRunError
+from domepilot.console.farm.manifest import frame_file
+from domepilot.engine.optional import import_optional
 
 CRF = 18    # x264 constant quality: visually lossless for a master that is kept as PNG anyway
 
 
 def mux_mp4(out_dir: Path, frames: range, fps: float, name: str = "frames") -> Path:
     """Encode ``out_dir/frame_A.png .. frame_B-1.png`` (H.264, yuv420p) to ``out_dir/NAME.mp4``."""
-    from domepilot.console.farm.manifest import frame_file
-    from domepilot.engine.optional import import_optional
-
     imageio_ffmpeg = import_optional("imageio_ffmpeg", "video", "mp4 output")
     partial, final = out_dir / f"{name}.partial.mp4", out_dir / f"{name}.mp4"
     pattern = str(out_dir / frame_file(0, "png")).replace("000000", "%06d")

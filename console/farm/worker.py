@@ -26,6 +26,10 @@ from distributed.diagnostics.plugin import WorkerPlugin
 
 from domepilot.console.farm import manifest
 from domepilot.console.farm.job import FrameSpec, RenderJob, renderer_version
+from domepilot.engine.errors import RenderError
+from domepilot.engine.render import FrameView, Renderer
+from domepilot.engine.render._encoder import encoded_bytes
+from domepilot.engine.scene import Scene
 
 PLUGIN_NAME = "domepilot-farm"
 
@@ -45,9 +49,6 @@ class _ProcessState:
         key = (job.settings, str(job.scene_at))
         if key != self.key:
             self.release()
-            from domepilot.engine.render import Renderer
-            from domepilot.engine.scene import Scene
-
             renderer = Renderer(job.settings)
             check_gl_limits(renderer)
             self.renderer, self.scene, self.key = renderer, Scene.default(at=job.scene_at), key
@@ -67,8 +68,6 @@ def check_gl_limits(renderer: Any) -> None:
     llvmpipe and current GPUs allow 16384 px (and more), twice what an 8192 px domemaster needs
     (faces of 4176 px), so the check names the limit instead of drawing in tiles.
     """
-    from domepilot.engine.errors import RenderError
-
     s = renderer.settings
     info = renderer.ctx.info
     max_rb = int(info.get("GL_MAX_RENDERBUFFER_SIZE", 0) or 0)
@@ -122,10 +121,6 @@ def render_range(job: RenderJob, timeline: tuple[FrameSpec, ...], frames: tuple[
     "render_s": s, "peak_rss_bytes": n, "pid": n, "setups": n}``. Frames that a killed attempt
     at this range finished (a valid record) are taken as they are (``reused``).
     """
-    from domepilot.engine.errors import RenderError
-    from domepilot.engine.render import FrameView
-    from domepilot.engine.render._encoder import encoded_bytes
-
     if job.renderer_version != renderer_version():
         raise RenderError(f"worker pid {os.getpid()} has renderer {renderer_version()}, the client "
                           f"{job.renderer_version}: install the same domepilot on every machine")
