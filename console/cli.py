@@ -14,6 +14,8 @@ import importlib
 import sys
 from collections.abc import Sequence
 
+from domepilot.engine.errors import EngineError
+
 # Order is the order of `domepilot --help`.
 COMMANDS: tuple[str, ...] = (
     "scene", "plan", "play", "testpattern", "render", "rehearse", "exhibit", "devices", "check", "export", "demo",
@@ -41,9 +43,8 @@ def build_parser() -> argparse.ArgumentParser:
 
 def _user_error_status(exc: BaseException) -> int | None:
     """Exit status for an exception that carries a user-facing message, else None."""
-    from domepilot.console.errors import ConsoleError
-    from domepilot.devices.errors import DeviceError
-    from domepilot.engine.errors import EngineError
+    from domepilot.console.errors import ConsoleError  # here: keeps domepilot --help light
+    from domepilot.devices.errors import DeviceError  # here: keeps domepilot --help light
 
     if isinstance(exc, (ConsoleError, DeviceError, EngineError)):
         return int(getattr(exc, "exit_status", 1))

@@ -12,6 +12,10 @@ import time
 from collections.abc import Callable
 from dataclasses import dataclass
 
+from domepilot.console.output.pacing import LivePacer
+from domepilot.console.runner import State
+from domepilot.console.runner.events import write_notice
+
 
 class LampState:
     """Pushes the runner's state to the controllers' lamps when it changes.
@@ -84,10 +88,6 @@ def play_loop(runner, stream, clock, *, fps: float, virtual: bool, events=None,
     ``on_frame(index, frame)`` is called after the draw. ``guard`` (console.operator.EscapeGuard)
     holds back a first Esc: STOP from Esc needs a second press within 2 s.
     """
-    from domepilot.console.output.pacing import LivePacer
-    from domepilot.console.runner import State
-    from domepilot.console.runner.events import write_notice
-
     dt_s = 1.0 / fps
     lamps = LampState(stream)
     lamps.update(runner)

@@ -13,6 +13,8 @@ the frames are the same bits as with every flight planned at GO; nothing is plan
 from __future__ import annotations
 
 from domepilot.console.errors import RunnerError
+from domepilot.console.runner import ShowRunner, State, VirtualClock
+from domepilot.console.runner.handover import EXACT
 
 # A show that runs longer than this is treated as stuck (a behaviour that never comes to rest).
 MAX_SHOW_S = 6 * 3600.0
@@ -21,9 +23,6 @@ MAX_SHOW_S = 6 * 3600.0
 def show_frames(show, scene, profile, fps: float, hold_s: float = 3.0, *, events=None,
                 max_show_s: float = MAX_SHOW_S, plans=None) -> list:
     """Every frame (``console.runner.Frame``) of ``show`` at ``fps``, GO given after ``hold_s``."""
-    from domepilot.console.runner import ShowRunner, State, VirtualClock
-    from domepilot.console.runner.handover import EXACT
-
     if not fps > 0:
         raise RunnerError(f"frame rate must be positive, got {fps}")
     dt_s = 1.0 / fps

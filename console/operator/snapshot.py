@@ -17,6 +17,8 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
+from domepilot.console.check_report import cue_report
+
 #: A controller counts as "lost" until the stream's first reopen attempt, then "reconnecting".
 LOST_BEFORE_RETRY_S = 0.5
 
@@ -292,8 +294,6 @@ def _marks(logical: str, index: int, count: int) -> tuple[int | None, int | None
 def comfort_warnings(show: Any, plans: Sequence[Any], profile: Any) -> list[str]:
     """The preflight's comfort findings per cue (limit violations first, then warnings), as
     ``cue N 'name': ...`` lines, from the same report as ``domepilot check``."""
-    from domepilot.console.check_report import cue_report
-
     out: list[str] = []
     for cue, plan in zip(show.cues, plans):
         flight = getattr(plan, "flight", None)

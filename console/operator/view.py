@@ -17,6 +17,7 @@ import time
 from collections.abc import Callable, Sequence
 from typing import Any
 
+from domepilot.console.operator.escape import GUARDED_INPUTS
 from domepilot.console.operator.panel import plain_line, render_panel
 from domepilot.console.operator.snapshot import OperatorSnapshot, OperatorState, comfort_warnings
 
@@ -137,8 +138,6 @@ def keys_legend(controllers: Sequence[Any]) -> str:
     """``Space GO, P PAUSE-TOGGLE, ...`` from the mapping of a ``keyboard://`` controller (the
     keys that really work in this terminal), or ``""`` without one. A STOP key that needs a
     second press (Esc, console.operator.escape) is shown as ``Escape (twice)``."""
-    from domepilot.console.operator.escape import GUARDED_INPUTS
-
     for c in controllers:
         if getattr(c, "url", "").startswith("keyboard://"):
             by_command: dict[str, list[str]] = {}

@@ -10,6 +10,7 @@ skipped flights (SKIP is a cut).
 from __future__ import annotations
 
 from domepilot.console.errors import ConsoleError
+from domepilot.console.runner import State
 from domepilot.devices.commands import CommandKind
 
 
@@ -20,8 +21,6 @@ def jump_to_cue(runner, index: int, *, source: str = "rehearse") -> None:
     command stream applies the lockout to operator presses). Raises ConsoleError for a cue
     number outside the show.
     """
-    from domepilot.console.runner import State
-
     n = len(runner.show.cues)
     if not 0 <= index < n:
         raise ConsoleError(f"cue {index + 1} is not in the show (it has cues 1 to {n})")

@@ -23,6 +23,7 @@ from domepilot.console.errors import ConsoleError
 from domepilot.console.output.spec import OutputSpec
 from domepilot.console.output.window import LiveWindow, WindowLost
 from domepilot.console.rehearse.panel import PanelLine
+from domepilot.engine.render.context import gl_function
 
 PANEL_WIDTH_PX = 400
 MIN_HEIGHT_PX = 512
@@ -163,8 +164,6 @@ class RehearsalWindow(LiveWindow):
 
     def _save_back_buffer(self, path: Path) -> None:
         from PIL import Image
-
-        from domepilot.engine.render.context import gl_function
 
         w, h = self.size_px
         # Raw glReadPixels of the back buffer: moderngl's Framebuffer.read selects a colour

@@ -22,6 +22,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
+from domepilot.console.errors import ConsoleError
 from domepilot.limits import LOG_RETRY_S, MAX_UNWRITTEN_LOG_LINES
 
 log = logging.getLogger("domepilot.events")
@@ -98,8 +99,6 @@ class EventLog:
             try:
                 self._file = LineFile(path)
             except OSError as exc:
-                from domepilot.console.errors import ConsoleError
-
                 what = "is a folder" if Path(path).is_dir() else (exc.strerror or str(exc))
                 raise ConsoleError(f"--events {path}: cannot write the event log ({what})") from None
 

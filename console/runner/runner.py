@@ -55,7 +55,7 @@ from domepilot.console.runner.motion import (
 )
 from domepilot.console.runner.states import CHANGES, COMMANDS, Action, State
 from domepilot.console.show import planning
-from domepilot.console.show.model import Show, Until
+from domepilot.console.show.model import Cue, Show, StopSpec, Until, Waypoint
 from domepilot.console.show.planning import start_pose
 from domepilot.devices.commands import Command, CommandKind
 from domepilot.devices.lockout import GoLockout
@@ -63,6 +63,11 @@ from domepilot.engine.behaviors import Behavior, BehaviorContext, start_behavior
 from domepilot.engine.camera import Pose
 from domepilot.engine.easing import smootherstep
 from domepilot.engine.ephemeris import clamp_to_range, valid_range_tdb_s
+from domepilot.engine.navstate import NavigationState
+from domepilot.engine.path.spec import Instruction
+from domepilot.engine.profile import load_profile
+from domepilot.engine.scene import Scene
+from domepilot.engine.timeutil import parse_time
 
 
 @dataclass(frozen=True)
@@ -95,16 +100,11 @@ class ShowRunner:
                  clock: Callable[[], float] = time.monotonic, events: EventLog | None = None,
                  go_lockout_s: float | None = None, plans: Sequence[Any] | PreflightPlans | None = None,
                  tolerance: StartTolerance = StartTolerance(), plan_ahead: bool = False) -> None:
-        from domepilot.engine.profile import load_profile
-        from domepilot.engine.scene import Scene
-
         self.show = show
         self.profile = load_profile(profile if profile is not None else show.profile)
         if scene is None:
             scene = Scene.default(at=show.time)
         elif show.time is not None:
-            from domepilot.engine.timeutil import parse_time
-
             if parse_time(show.time) != scene.t_tdb_s:
                 scene = scene.at(show.time)
         self.scene = scene
@@ -586,10 +586,6 @@ class ShowRunner:
 
     def _cue_to_pose(self, pose: Pose, anchor: str, t_tdb_s: float):
         """A one-waypoint cue whose target is ``pose``, held relative to node ``anchor``."""
-        from domepilot.console.show.model import Cue, StopSpec, Waypoint
-        from domepilot.engine.navstate import NavigationState
-        from domepilot.engine.path.spec import Instruction
-
         state = NavigationState.from_pose(pose, self.scene, anchor, "Root", t_tdb_s)
         return Cue(0, "back", (Waypoint(Instruction(0, "back", "NavigationState", navigation_state=state)),),
                    StopSpec())
