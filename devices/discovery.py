@@ -12,6 +12,8 @@ import logging
 from collections.abc import Iterable
 from dataclasses import dataclass, field
 
+from domepilot.devices.known import shipped_known
+
 log = logging.getLogger("devices")
 
 # python-can interfaces probed for channels; probing a vendor interface without its driver is
@@ -72,8 +74,6 @@ def _hid(found: Discovery) -> None:
 
 def _known(vid: int, pid: int) -> dict[str, str]:
     """The known-device table's name for VID:PID and the mappings it names, if it has a row."""
-    from domepilot.devices.known import shipped_known
-
     table = shipped_known()
     row = table.device(vid, pid) or table.vendors.get(vid)
     if row is None:

@@ -20,6 +20,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from domepilot.devices.errors import RecordingError
+from domepilot.userfile import read_text
 
 
 @dataclass
@@ -122,8 +123,6 @@ def parse_recording(text: str, path: str = "<recording>", device: int = 0) -> HI
 
 def load_recording(path: str | Path, device: int = 0) -> HIDRecording:
     """Read a hid-recorder text file."""
-    from domepilot.userfile import read_text
-
     p = Path(path)
     text = read_text(p, "a hid-recorder recording", missing="recording not found",
                      error=lambda f, m: RecordingError(f"{f}: {m}"))

@@ -21,7 +21,9 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from domepilot import shows
 from domepilot.devices.errors import MappingError
+from domepilot.userfile import load_toml, read_text
 
 _DEVICE_KEYS = {"vid", "pid", "name", "kind", "mapping", "collections", "source"}
 _VENDOR_KEYS = {"vid", "name", "collections", "source"}
@@ -146,8 +148,6 @@ def parse_known(data: AbcMapping[str, Any], source: str) -> KnownTable:
 
 def load_known(path: str | Path) -> KnownTable:
     """Read a known-device table file."""
-    from domepilot.userfile import load_toml, read_text
-
     p = Path(path)
 
     def error(where: Any, message: str) -> MappingError:
@@ -160,6 +160,4 @@ def load_known(path: str | Path) -> KnownTable:
 @functools.cache
 def shipped_known() -> KnownTable:
     """The shipped table (``shows/controllers/known/hid.toml``), read once."""
-    from domepilot import shows
-
     return load_known(shows.data_dir() / "controllers" / "known" / "hid.toml")

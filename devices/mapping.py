@@ -42,10 +42,12 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from domepilot import shows
 from domepilot.devices import hidusages as U
 from domepilot.devices.commands import CommandKind, state_problem
 from domepilot.devices.errors import MappingError
 from domepilot.limits import MAX_STOP_S
+from domepilot.userfile import load_toml, read_text
 from domepilot.values import is_real
 
 _TOP_KEYS = {"name", "description", "inputs", "lamps", "can"}
@@ -139,8 +141,6 @@ class Mapping:
     @classmethod
     def load(cls, path: str | Path) -> Mapping:
         """Read a mapping TOML file."""
-        from domepilot.userfile import load_toml, read_text
-
         p = Path(path)
 
         def error(where: Any, message: str) -> MappingError:
@@ -152,7 +152,6 @@ class Mapping:
 
 def shipped_mappings() -> list[str]:
     """Names of the mappings shipped in ``shows/controllers/``."""
-    from domepilot import shows
     folder = shows.data_dir() / "controllers"
     return sorted(p.stem for p in folder.glob("*.toml"))
 
@@ -173,7 +172,6 @@ def load_mapping(spec: Mapping | AbcMapping[str, Any] | str | Path | None,
     path = Path(text)
     if path.is_file() or isinstance(spec, Path) or "/" in text or text.endswith(".toml"):
         return Mapping.load(path)
-    from domepilot import shows
     found = shows.resolve(text, "controllers")
     if found is None:
         names = shipped_mappings()
