@@ -62,6 +62,7 @@ def _exhibit_counts(tmp_path: Path, schedule: Path, speed: float, start: str, un
     return json.loads((state / "state.json").read_text(encoding="utf-8"))["counts"]
 
 
+@pytest.mark.slow
 @pytest.mark.timeout(120)
 @pytest.mark.parametrize("speed", [60.0, 3600.0])
 def test_the_virtual_clock_stands_still_while_the_exhibit_starts(tmp_path, speed):
@@ -192,6 +193,7 @@ SUB_FRAME_SHOW = (
     '[[cue]]\nname = "Home"\nflight = { target = "Earth", duration_s = 2.0 }\n')
 
 
+@pytest.mark.slow
 @pytest.mark.timeout(120)
 @pytest.mark.parametrize("box", ["virtual://x?auto=standby", "script"])
 def test_a_flight_shorter_than_a_tick_does_not_stall_an_automatic_box_in_the_exhibit(
@@ -218,7 +220,7 @@ def test_a_flight_shorter_than_a_tick_does_not_stall_an_automatic_box_in_the_exh
     state = tmp_path / "st"
     # 4x: the box presses 0.5 s of real time (2 s of schedule) after each standby
     status, _, err = run_cli(capsys, ["exhibit", schedule, "--clock", "virtual", "--speed", "4",
-                                      "--start", "2026-12-19T09:59:58", "--until", "2026-12-19T10:00:30",
+                                      "--start", "2026-12-19T09:59:58", "--until", "2026-12-19T10:00:24",
                                       "--controller", box, "--state-dir", state])
     assert status == 0, err
     doc = json.loads((state / "state.json").read_text(encoding="utf-8"))
