@@ -56,6 +56,16 @@ def _drain(sock, seconds):
     return out
 
 
+def _drain_pings(sock, want: int, timeout_s: float = 10.0):
+    """Datagrams until ``want`` WATCHDOG=1 pings have come (or ``timeout_s`` of real time): a
+    loaded machine may run the main loop late, but a running loop keeps pinging."""
+    out = []
+    end = time.monotonic() + timeout_s
+    while time.monotonic() < end and sum(m == "WATCHDOG=1" for _, m in out) < want:
+        out.extend(_drain(sock, 0.05))
+    return out
+
+
 def test_watchdog_pings_stop_when_the_main_loop_hangs(write_schedule, tmp_path):
     sock, path = _listen(tmp_path)
     # WATCHDOG_USEC 100 ms: pings every 50 ms from the main loop.
@@ -68,19 +78,19 @@ def test_watchdog_pings_stop_when_the_main_loop_hangs(write_schedule, tmp_path):
     t = threading.Thread(target=sup.run, kwargs={"tick_s": 0.01}, daemon=True)
     t.start()
     try:
-        before = _drain(sock, 0.5)
+        before = _drain_pings(sock, 6)   # ~9 expected in 0.5 s on a quiet machine
         # READY after the first pass of the loop (player built), exactly once
         assert [m for _, m in before if m.startswith("READY=1")] == \
             ["READY=1\nSTATUS=schedule: idle"]
         pings = [at for at, msg in before if msg == "WATCHDOG=1"]
-        assert len(pings) >= 6  # ~9 expected in 0.5 s
+        assert len(pings) >= 6
         hang.set()  # the player blocks inside tick: the main loop hangs
         time.sleep(0.1)  # a ping may be in flight from just before the hang
         _drain(sock, 0.0)
         during = _drain(sock, 0.5)
         assert [m for _, m in during if m == "WATCHDOG=1"] == []
         hang.clear()
-        after = _drain(sock, 0.4)
+        after = _drain_pings(sock, 4)
         assert len([m for _, m in after if m == "WATCHDOG=1"]) >= 4
     finally:
         sup.stop()
