@@ -175,10 +175,12 @@ def test_dome_window_after_a_scripted_go(xdisplay, tmp_path):
 
 def test_monitor_view_cue_jump_4x_pause_and_a_controller(xdisplay, tmp_path):
     box = tmp_path / "box.toml"
-    box.write_text('[[press]]\nat_s = 2.5\ncommand = "blackout"\n')
+    # The blackout 3 s after the pause: a loaded machine's slow frames still show the pause in
+    # the status file before it (one status write per frame).
+    box.write_text('[[press]]\nat_s = 4.0\ncommand = "blackout"\n')
     proc, status_path = _start(xdisplay, tmp_path, '[[step]]\nat_s = 1.0\nkey = "p"\n',
                                "--view", "monitor", "--size", "640", "--cue", "2", "--speed", "4",
-                               "--controller", f"script://{box}", "--exit-after-s", "3.5")
+                               "--controller", f"script://{box}", "--exit-after-s", "5.0")
     try:
         status = _wait_for(proc, status_path, lambda s: s["state"] == "paused")
         screen = _grab(xdisplay)
