@@ -46,6 +46,7 @@ from domepilot.console.exhibit.notify import SdNotifier
 from domepilot.console.exhibit.persist import DamagedFile, atomic_write_json, read_json
 from domepilot.console.exhibit.player import PlayerStatus, ShowPlayer
 from domepilot.console.exhibit.schedule import Schedule
+from domepilot.console.operator.escape import EscapeGuard
 from domepilot.devices.commands import Command, CommandKind
 from domepilot.devices.notices import DeviceNotice, NoticeKind
 from domepilot.engine.formats.errors import FormatError
@@ -110,8 +111,6 @@ class Supervisor:
         self.controls = controls
         # Esc (the keyboard mapping's STOP) counts on its second press within 2 s of real time,
         # as in play and rehearse: a reflex or a clicker's Esc does not end the show.
-        from domepilot.console.operator.escape import EscapeGuard
-
         self.esc_guard = EscapeGuard(time.monotonic, _LogConfirm())
         self.notifier = notifier or SdNotifier(env={})
         self.health_every_s = health_every_s
