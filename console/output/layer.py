@@ -203,7 +203,9 @@ class OutputLayer:
     def _quality_changed(self, quality: float, previous: float, reason: str, busy_ms: float) -> None:
         slot = next((s for s in self._slots if s.spec.kind == "window"), None)
         if slot is not None:
-            self._log("quality", slot.spec, quality=quality, previous=previous, reason=reason,
+            # The reason carries the level: play prints it and the operator's panel shows it.
+            self._log("quality", slot.spec, quality=quality, previous=previous,
+                      reason=f"quality {previous:g} -> {quality:g} ({reason})",
                       busy_ms=round(busy_ms, 2), face_px=self._face_px_at(quality))
 
     def _face_px_at(self, quality: float) -> int:

@@ -105,3 +105,22 @@ def test_levels_must_fall_from_one_to_the_floor():
         QualityGovernor(FPS, levels=(1.0, 0.5))
     with pytest.raises(ValueError):
         QualityGovernor(FPS, levels=(0.9, 0.8))
+
+
+def test_the_layer_logs_each_quality_change_with_the_level_and_face_size():
+    from domepilot.engine.render import RenderSettings
+
+    class Log:
+        records: list[tuple] = []
+
+        def write(self, event, t, **fields):
+            self.records.append((event, fields))
+
+    settings = RenderSettings(size_px=1024)
+    layer = OutputLayer(parse_outputs(["window"]), settings, fps=FPS, events=Log(), clock=lambda: 0.0)
+    _feed(layer.quality, 0.0, 0.5, late_every=2)
+    changes = [f for e, f in Log.records if e == "output" and f["status"] == "quality"]
+    assert len(changes) == 1 and changes[0]["output"] == "window:0"
+    assert changes[0]["quality"] == LEVELS[1] and changes[0]["previous"] == 1.0
+    assert "1 -> 0.85" in changes[0]["reason"]
+    assert 0.8 * settings.face_px < changes[0]["face_px"] < settings.face_px
