@@ -23,6 +23,7 @@ from typing import Any
 import numpy as np
 
 from domepilot.console.errors import OutputError
+from domepilot.console.output.quality import QualityGovernor
 from domepilot.console.output.sinks import open_sink
 from domepilot.console.output.spec import OutputSpec
 from domepilot.console.output.still import StillTexture
@@ -95,8 +96,6 @@ class OutputLayer:
         self.quality: Any = None
         if (adaptive_quality and not strict and specs
                 and all(s.kind == "window" for s in specs)):
-            from domepilot.console.output.quality import QualityGovernor
-
             self.quality = QualityGovernor(self.fps, on_change=self._quality_changed)
 
     # -- set-up ---------------------------------------------------------------------------------
@@ -209,8 +208,6 @@ class OutputLayer:
                       busy_ms=round(busy_ms, 2), face_px=self._face_px_at(quality))
 
     def _face_px_at(self, quality: float) -> int:
-        from domepilot.engine.render import Renderer
-
         probe = Renderer(self.settings)     # no GL: only the face size arithmetic
         probe._quality = quality
         return int(probe.face_px)
