@@ -18,7 +18,7 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from domepilot.engine.ephemeris import segment_position_m
-from domepilot.engine.timeutil import SECONDS_PER_DAY, parse_time
+from domepilot.engine.timeutil import SECONDS_PER_DAY, parse_time, timescale
 
 AU_M = 149_597_870_700.0
 PARSEC_M = 3.0856775814913673e16
@@ -207,8 +207,6 @@ class TwoLineElements:
     def _satellite(self):
         from skyfield.api import EarthSatellite
 
-        from domepilot.engine.timeutil import timescale
-
         lines = [ln.strip() for ln in Path(self.tle_file).read_text().splitlines() if ln.strip()]
         name, l1, l2 = (lines[0], lines[1], lines[2]) if len(lines) >= 3 else ("", lines[0], lines[1])
         return EarthSatellite(l1, l2, name, timescale())
@@ -219,8 +217,6 @@ class TwoLineElements:
         return ((t.whole - 2451545.0) + t.tdb_fraction) * SECONDS_PER_DAY
 
     def offset_m(self, ctx, t_tdb_s):
-        from domepilot.engine.timeutil import timescale
-
         t = np.atleast_1d(np.asarray(t_tdb_s, dtype=float))
         ts = timescale()
         sky_t = ts.tdb_jd(2451545.0, t / SECONDS_PER_DAY)

@@ -147,13 +147,16 @@ class NavigationState:
     @classmethod
     def from_file(cls, path: str | Path) -> NavigationState:
         """Read a ``.navstate`` (JSON) file."""
-        from domepilot.userfile import load_json, read_text
 
         p = Path(path)
 
         def error(where: Any, message: str) -> NavigationStateError:
             return NavigationStateError(str(where), message)
 
+        from domepilot.userfile import (  # here: start time, not on the import path of domepilot --help
+            load_json,
+            read_text,
+        )
         data = load_json(read_text(p, "a .navstate file", error=error), p, error)
         return cls.from_dict(data, str(p))
 
@@ -247,8 +250,8 @@ class NavigationState:
 
 def _node_id(identifier: str) -> str:
     """An OpenSpace identifier as a domepilot node id (``Root`` -> the barycentre)."""
-    from domepilot.engine.formats.openspace_nodes import domepilot_node
 
+    from domepilot.engine.formats.openspace_nodes import domepilot_node  # here: cycle, engine.formats imports navstate
     return domepilot_node(identifier)
 
 

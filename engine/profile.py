@@ -76,7 +76,8 @@ _FIELD_TYPES = {f.name: f.type for f in fields(Profile)}
 
 def profiles_dir() -> Path:
     """Where the shipped profiles live (checkout or installed package)."""
-    from domepilot import shows
+    from domepilot import shows  # here: start time, not on the import path of domepilot --help
+
     return shows.data_dir() / "profiles"
 
 
@@ -102,10 +103,9 @@ def load_profile(name_or_path: str | Path | Profile) -> Profile:
 
 
 def _parse(path: Path) -> Profile:
-    from domepilot.engine.formats.text import read_utf8
-    from domepilot.userfile import load_toml
-
+    from domepilot.engine.formats.text import read_utf8  # here: cycle, formats -> path -> profile
     text = read_utf8(path, "a display profile file", error=lambda f, m: ProfileError(f"{f}: {m}"))
+    from domepilot.userfile import load_toml  # here: start time, not on the import path of domepilot --help
     data = load_toml(text, path, lambda f, m: ProfileError(f"{f}: {m}"))
     values: dict = {"name": data.pop("name", path.stem)}
     for key, value in data.items():

@@ -15,8 +15,9 @@ from functools import cached_property
 import numpy as np
 from scipy.spatial.transform import Rotation
 
+from domepilot.engine.ephemeris import check_range
 from domepilot.engine.errors import EphemerisRangeError, NodeNotFoundError, SceneError
-from domepilot.engine.motion import Fixed
+from domepilot.engine.motion import ECLIPTIC_TO_ICRF, Fixed
 from domepilot.engine.node import Node
 from domepilot.engine.rotation_models import ROTATION_MODELS
 from domepilot.engine.spatial import RelevantIndex
@@ -56,15 +57,13 @@ class Scene:
 
         ``scene_file``, a TOML file, adds user nodes (see engine.scene_file).
         """
-        from domepilot.engine.catalog import builtin_nodes
-        from domepilot.engine.ephemeris import check_range
 
         t = parse_time(at, "--at" if at is not None else "default time")
         check_range(t, "scene time")
+        from domepilot.engine.catalog import builtin_nodes  # here: not on the import path of domepilot --help
         scene = cls(builtin_nodes(), t)
         if scene_file is not None:
-            from domepilot.engine.scene_file import load_scene_file
-
+            from domepilot.engine.scene_file import load_scene_file  # here: not on the import path of domepilot --help
             scene = scene.with_extra_nodes(load_scene_file(scene_file, scene))
         return scene
 
@@ -74,12 +73,11 @@ class Scene:
 
     def at(self, time: str | float) -> Scene:
         """The same nodes at another time."""
-        from domepilot.engine.catalog import builtin_nodes
-        from domepilot.engine.ephemeris import check_range
 
         t = parse_time(time)
         check_range(t, "scene time")
         # Nodes dropped for validity at this scene's time come back if they exist at the new one.
+        from domepilot.engine.catalog import builtin_nodes  # here: not on the import path of domepilot --help
         builtin = {n.id: n for n in builtin_nodes()}
         extra = [n for n in self._all_nodes if n.id not in builtin]
         return Scene(list(builtin.values()) + extra, t)
@@ -208,7 +206,6 @@ class Scene:
         if n > 0:
             return v / n
         # At the Sun's centre every direction is sunward; the ecliptic pole is a stable choice.
-        from domepilot.engine.motion import ECLIPTIC_TO_ICRF
 
         return ECLIPTIC_TO_ICRF.apply([0.0, 0.0, 1.0])
 

@@ -25,10 +25,12 @@ from typing import Any
 
 from domepilot.engine.catalog import ROOT_ID
 from domepilot.engine.errors import EngineError, SceneError
+from domepilot.engine.formats.text import read_utf8
 from domepilot.engine.motion import Fixed, Kepler, SurfaceSite, radec_vector_m
 from domepilot.engine.node import KINDS, Node
 from domepilot.engine.timeutil import parse_time
 from domepilot.limits import MAX_DISTANCE_M, MAX_PERIOD_S, MIN_PERIOD_S
+from domepilot.userfile import load_toml
 from domepilot.values import is_real, is_vec3
 
 _NODE_KEYS = {"id", "name", "parent", "kind", "tags", "radius_m", "color_rgb", "position_m",
@@ -40,8 +42,6 @@ _SURFACE_KEYS = {"latitude_deg", "longitude_deg", "altitude_m"}
 
 def load_scene_file(path: str | Path, scene) -> list[Node]:
     """Nodes from a TOML scene file, validated against ``scene`` (parents, duplicates)."""
-    from domepilot.engine.formats.text import read_utf8
-    from domepilot.userfile import load_toml
 
     p = Path(path)
     text = read_utf8(p, "a scene file", missing="no such scene file",

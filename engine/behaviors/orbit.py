@@ -44,8 +44,7 @@ class Orbit(Behavior):
         if axis == "up":
             vec = self.ctx.pose.up
         elif axis == "north":
-            from domepilot.engine.path.waypoints import target_up
-
+            from domepilot.engine.path.waypoints import target_up  # here: cycle with path.spec (the behaviour registry)
             vec = target_up(self.ctx.scene, self.ctx.target)
         else:
             vec = np.array(axis, dtype=float)

@@ -2,7 +2,6 @@
 
 Layout (Gaia Sky ``gaiasky.util.camera.rec.CameraPath``: ``persist`` writes, the constructor
 reads)::
-
     #fps 30.0
     #time_ms,pos_x,pos_y,pos_z,dir_x,dir_y,dir_z,up_x,up_y,up_z,
     1797278400000,1.2e2,...
@@ -40,6 +39,7 @@ from pathlib import Path
 import numpy as np
 
 from domepilot.engine.camera import look_at_rotation, quat_wxyz
+from domepilot.engine.errors import TimeFormatError
 from domepilot.engine.formats.atomic import write_text_atomic
 from domepilot.engine.formats.errors import FormatError
 from domepilot.engine.formats.text import read_text_file
@@ -148,8 +148,6 @@ def _time_tdb_s(token: str, where: str) -> float:
     if re.fullmatch(r"[+-]?\d+", token):
         return unix_ms_to_tdb_s(int(token))
     if _ISO_INSTANT.match(token):
-        from domepilot.engine.errors import TimeFormatError
-
         # Instant.toString writes up to nanoseconds; Python's datetime keeps microseconds.
         head, _, frac = token[:-1].partition(".")
         try:

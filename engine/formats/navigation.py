@@ -18,7 +18,8 @@ from domepilot import limits as _limits
 from domepilot.engine.errors import EngineError
 from domepilot.engine.formats.errors import ExtentError, FormatError, LuaTableError
 from domepilot.engine.formats.lua_table import parse_lua_table
-from domepilot.engine.formats.openspace_profile import ProfileCamera, parse_profile_camera
+from domepilot.engine.formats.openspace_nodes import domepilot_node
+from domepilot.engine.formats.openspace_profile import ProfileCamera, go_to_node_state, parse_profile_camera
 from domepilot.engine.formats.text import read_utf8
 from domepilot.engine.navstate import MAX_DISTANCE_M, NavigationState
 from domepilot.limits import MAX_NESTING_DEPTH
@@ -52,7 +53,6 @@ def check_extent(state: NavigationState, where: str) -> NavigationState:
 def check_nodes(state: NavigationState, scene, where: str) -> None:
     """NodeNotFoundError naming ``where`` and the key when the state's anchor, aim or reference
     frame is not a node of ``scene`` (``"Root"`` is the world frame)."""
-    from domepilot.engine.formats.openspace_nodes import domepilot_node
 
     scene.node(domepilot_node(state.anchor), f"{where}: key 'Anchor'")
     if state.aim:
@@ -126,7 +126,6 @@ def read_camera_start(path_or_text: str | os.PathLike, scene=None) -> Navigation
             if scene is None:
                 raise FormatError(f"{source}: a goToNode camera with a height needs the scene "
                                   f"(to know {data.anchor}'s radius)")
-            from domepilot.engine.formats.openspace_profile import go_to_node_state
 
             return check_extent(go_to_node_state(scene, data.anchor, float(height)), source)
         state = check_extent(data.navigation_state(scene), source)

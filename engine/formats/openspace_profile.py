@@ -30,7 +30,9 @@ from typing import Any
 import numpy as np
 
 from domepilot.engine.formats.errors import FormatError
+from domepilot.engine.formats.text import read_utf8
 from domepilot.engine.navstate import NavigationState
+from domepilot.userfile import load_json
 from domepilot.values import is_real
 
 CAMERA_TYPES = ("setNavigationState", "goToGeo", "goToNode")
@@ -118,11 +120,14 @@ def go_to_node_state(scene, anchor: str, height_m: float | None) -> NavigationSt
     """Where OpenSpace's ``goToNode`` puts the camera: the end of a path to ``anchor`` from the
     default start, ``height_m`` above its bounding sphere (default: the node's arrival height),
     the node's +Z up (``useTargetUpDirection = true``), as a navigation state in Root."""
-    from domepilot.engine.path.waypoints import default_waypoint, home_waypoint
 
     node = scene.node(anchor, "goToNode anchor")
     if height_m is not None and not (math.isfinite(height_m) and height_m >= 0):
         raise FormatError(f"goToNode: height must be a number of metres >= 0, got {height_m!r}")
+    from domepilot.engine.path.waypoints import (  # here: cycle, the path engine reads engine.formats
+        default_waypoint,
+        home_waypoint,
+    )
     wp = default_waypoint(scene, node, home_waypoint(scene), height_m, use_target_up=True)
     return NavigationState.from_pose(wp.pose(), scene, node.id, reference_frame="Root")
 
@@ -147,8 +152,6 @@ def parse_profile_camera(data: Any, source: str = "profile") -> ProfileCamera:
 
 def read_profile_camera(path: str | Path) -> ProfileCamera:
     """Read the camera entry of the ``.profile`` file at ``path``."""
-    from domepilot.engine.formats.text import read_utf8
-    from domepilot.userfile import load_json
 
     p = Path(path)
     data = load_json(read_utf8(p, "an OpenSpace .profile file"), p, lambda f, m: FormatError(

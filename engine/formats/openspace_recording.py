@@ -4,7 +4,6 @@ The layout is OpenSpace's ``src/interaction/sessionrecording.cpp`` (``readHeader
 ``readTimestamps``, ``readCamera``, ``readScript`` and their ``write`` twins). A header line
 ``OpenSpace_record/playback`` + a 5-character version + ``A`` (ASCII) or ``B`` (binary), then
 entries. An ASCII camera entry in version **03.00**::
-
     camera <t_rec> <t_sim> <px> <py> <pz> <qw> <qx> <qy> <qz> <scale> <F|-> <anchor>
 
 Versions before 02.00 have a third, leading timestamp (``t_os``, read and dropped); versions
@@ -42,7 +41,7 @@ from domepilot.engine.camera import quat_wxyz, rotation_from_wxyz
 from domepilot.engine.formats.atomic import write_text_atomic
 from domepilot.engine.formats.errors import FormatError
 from domepilot.engine.formats.openspace_nodes import domepilot_node, openspace_anchor
-from domepilot.engine.formats.text import finite_float
+from domepilot.engine.formats.text import finite_float, read_bytes
 from domepilot.engine.formats.track import CameraTrack, anchor_positions
 from domepilot.engine.frozen import freeze_arrays
 from domepilot.engine.galactic import ICRF_TO_GALACTIC_ROTATION, from_galactic, to_galactic
@@ -437,7 +436,6 @@ def track_from_keyframes(keyframes: list[CameraKeyframe], scene, source: str = "
 
 def read_recording_file(path: str | Path) -> Recording:
     """Parse the session recording at ``path`` (ASCII or binary, any version OpenSpace reads)."""
-    from domepilot.engine.formats.text import read_bytes
 
     p = Path(path)
     return parse_recording_bytes(read_bytes(p, "an OpenSpace session recording"), str(p))

@@ -27,8 +27,21 @@ from scipy.interpolate import CubicSpline
 from scipy.spatial.transform import Rotation, RotationSpline
 
 from domepilot.engine.camera import Pose, rotation_from_wxyz
+from domepilot.engine.formats.csv_track import read_track
 from domepilot.engine.formats.errors import FormatError
-from domepilot.engine.formats.track import CameraTrack
+from domepilot.engine.formats.gaiasky_path import ORIGIN, parse_camera_path, read_camera_path
+from domepilot.engine.formats.openspace_nodes import domepilot_node
+from domepilot.engine.formats.openspace_recording import read_recording, read_recording_file
+from domepilot.engine.formats.text import read_text_file
+from domepilot.engine.formats.track import CameraTrack, anchor_positions
+from domepilot.engine.navstate import NavigationState
+from domepilot.engine.path import create_path
+from domepilot.engine.path.build import LIMITS, comfort_violations
+from domepilot.engine.path.path import Path
+from domepilot.engine.path.quality import motion_series, polyline_clearance
+from domepilot.engine.path.segment import SegmentState
+from domepilot.engine.path.spec import Stop
+from domepilot.engine.path.waypoints import Waypoint, valid_radius_m
 
 #: File name endings -> recording kind.
 KINDS = {".osrectxt": "openspace", ".osrec": "openspace", ".gsc": "gaiasky", ".csv": "track", ".json": "track"}
@@ -50,14 +63,9 @@ def read_any_track(path: str | FilePath, scene) -> CameraTrack:
     """The world-frame (ICRF) track of a recording file of any kind :data:`KINDS` names."""
     kind = recording_kind(path)
     if kind == "openspace":
-        from domepilot.engine.formats.openspace_recording import read_recording
-
         return read_recording(path, scene)
     if kind == "gaiasky":
-        from domepilot.engine.formats.gaiasky_path import read_camera_path
-
         return read_camera_path(path, scene)
-    from domepilot.engine.formats.csv_track import read_track
 
     return read_track(path)
 
@@ -100,9 +108,6 @@ class RecordedSegment:
 
     def __init__(self, index: int, scene, anchor: str, t_s: np.ndarray, offsets_m: np.ndarray,
                  rotations: Rotation) -> None:
-        from domepilot.engine.path.spec import Stop
-        from domepilot.engine.path.waypoints import Waypoint, valid_radius_m
-
         node = scene.node(anchor)
         centre = scene.position(node.id)
         self.index = index
@@ -167,8 +172,6 @@ class RecordedSegment:
         return 0, tuple(float(x) for x in offset[0]), tuple(float(x) for x in rot.as_quat()[0]), float(distance[0]), f
 
     def evaluate(self, t_local_s):
-        from domepilot.engine.path.segment import SegmentState
-
         offset, rot, distance = self._state(t_local_s)
         frac = distance / self.length_m if self.length_m > 0 else np.ones(len(distance))
         return SegmentState(np.zeros(len(distance), dtype=int), offset, rot, distance, frac)
@@ -185,7 +188,6 @@ def recorded_segments(track: CameraTrack, scene, first_index: int = 0) -> list[R
     """One :class:`RecordedSegment` per run of samples with the same anchor. A run ends on the
     next run's first sample, taken relative to this run's anchor (from the recorded world
     position), so the runs meet without a gap in time or place."""
-    from domepilot.engine.formats.track import anchor_positions
 
     if len(track) < 2:
         raise FormatError("recording: a recorded flight needs at least two camera samples")
@@ -212,7 +214,6 @@ def recorded_segments(track: CameraTrack, scene, first_index: int = 0) -> list[R
 
 def recorded_path(track: CameraTrack, scene, profile_name: str = "monitor"):
     """An :class:`engine.path.Path` replaying ``track``."""
-    from domepilot.engine.path.path import Path
 
     segments: list = list(recorded_segments(track, scene))   # duck-typed Segments
     return Path(segments, scene, profile_name)
@@ -234,9 +235,6 @@ def at_first_pose(pose: Pose, track: CameraTrack, scene) -> bool:
 def joined_path(track: CameraTrack, scene, start: Pose, profile="monitor", curve: str | None = None):
     """The recorded flight from ``start``: a planned flight to its first pose first when the camera
     is not there, then the recording (one Path, so the runner flies it as one cue)."""
-    from domepilot.engine.navstate import NavigationState
-    from domepilot.engine.path import create_path
-    from domepilot.engine.path.path import Path
 
     if at_first_pose(start, track, scene):
         name = getattr(profile, "name", profile)
@@ -254,8 +252,6 @@ def recording_report(path, profile) -> dict:
     scene's bodies (between samples too), and the comfort figures from the recorded samples
     themselves (not from the replay's interpolation between them), with the profile's limits
     they break."""
-    from domepilot.engine.path.build import LIMITS, comfort_violations
-    from domepilot.engine.path.quality import motion_series, polyline_clearance
 
     # Every figure the profile limits: "max_X" is the largest value of motion_series' "X".
     figs = {key: 0.0 for key in LIMITS}
@@ -290,24 +286,17 @@ def recording_end_anchor(path: str | FilePath) -> str:
     it ends at; FormatError naming the file and line when it cannot be flown."""
     kind = recording_kind(path)
     if kind == "openspace":
-        from domepilot.engine.formats.openspace_nodes import domepilot_node
-        from domepilot.engine.formats.openspace_recording import read_recording_file
-
         keyframes = read_recording_file(path).keyframes
         if len(keyframes) < 2:
             raise FormatError(f"{path}: a recorded flight needs at least two camera entries, "
                               f"found {len(keyframes)}")
         return domepilot_node(keyframes[-1].anchor)
     if kind == "gaiasky":
-        from domepilot.engine.formats.gaiasky_path import ORIGIN, parse_camera_path
-        from domepilot.engine.formats.text import read_text_file
-
         p, text = read_text_file(path)
         _fps, times, _state = parse_camera_path(text, str(p))
         if len(times) < 2:
             raise FormatError(f"{p}: a recorded flight needs at least two camera lines")
         return ORIGIN
-    from domepilot.engine.formats.csv_track import read_track
 
     track = read_track(path)
     if len(track) < 2:

@@ -21,10 +21,16 @@ from typing import Any
 import numpy as np
 
 from domepilot import limits as _limits
+from domepilot.engine.behaviors.registry import BEHAVIORS
 from domepilot.engine.easing import EASINGS
 from domepilot.engine.errors import NavigationStateError, SpecError
+from domepilot.engine.formats.errors import ExtentError, LuaTableError
+from domepilot.engine.formats.lua_table import parse_lua_table
+from domepilot.engine.formats.text import read_utf8
 from domepilot.engine.frozen import freeze_arrays
 from domepilot.engine.navstate import MAX_DISTANCE_M, NavigationState
+from domepilot.engine.path.curves import get_curve
+from domepilot.userfile import check_tree, load_json, load_toml
 from domepilot.values import ValueProblem, is_real, is_vec3, real
 
 INSTRUCTION_KEYS = ("TargetType", "Target", "Height", "Position", "NavigationState", "Duration",
@@ -149,13 +155,11 @@ def _number(value: Any, source: str, key: str, what: str, *, positive: bool = Fa
 
 
 def _navigation_state(value: Any, source: str, key: str) -> NavigationState:
-    from domepilot.engine.formats.errors import ExtentError
-    from domepilot.engine.formats.navigation import check_extent
-
     where = SpecError.join(source, key, "")
     try:
         # The same bounds as a show's start_state and a --start file (a slipped exponent in
         # Position, Yaw or Pitch), so nothing downstream meets an overflow.
+        from domepilot.engine.formats.navigation import check_extent  # here: cycle with engine.formats
         return check_extent(NavigationState.from_dict(value, where), where)
     except NavigationStateError as exc:
         raise SpecError(source, exc.detail, key=_sub(key, exc.key) if exc.key else key) from exc
@@ -169,7 +173,6 @@ def _check_behavior(name: str, source: str, key: str) -> None:
     with a pointer to shows, and an unknown name with the known ones."""
     import difflib
 
-    from domepilot.engine.behaviors.registry import BEHAVIORS
 
     if name == "hold":
         return
@@ -274,8 +277,6 @@ def parse_instruction(data: Any, index: int, source: str, stop_at_targets: bool 
             d, source, _sub(key, "Duration"), "0 (an instant jump) or a positive number of seconds",
             positive=True, maximum=MAX_FLIGHT_S, minimum=_limits.MIN_TIME_STEP_S)
     if "PathType" in data:
-        from domepilot.engine.path.curves import get_curve
-
         get_curve(data["PathType"], source, key=_sub(key, "PathType"))
         kw["path_type"] = data["PathType"]
     if "UseTargetUpDirection" in data:
@@ -372,8 +373,6 @@ def _looks_like_lua(text: str) -> bool:
 
 def _lua_table(text: str, source: str) -> Any:
     """A Lua table constructor as plain data (nothing is run); errors name the line and column."""
-    from domepilot.engine.formats.errors import LuaTableError
-    from domepilot.engine.formats.lua_table import parse_lua_table
 
     try:
         return parse_lua_table(text, source)
@@ -391,11 +390,8 @@ def load_spec(spec: Any) -> PathSpec:
     if isinstance(spec, dict):
         return parse_spec(spec, "spec")
     if isinstance(spec, (str, Path)):
-        from domepilot.engine.formats.text import read_utf8
-
         p = Path(spec)
         text = read_utf8(p, "a path specification file", error=lambda f, m: SpecError(str(f), m))
-        from domepilot.userfile import check_tree, load_json, load_toml
 
         def error(where: object, message: str) -> SpecError:
             return SpecError(str(where), message)

@@ -16,7 +16,7 @@ from typing import Any
 
 import numpy as np
 
-from domepilot.engine.render.programs import set_uniform
+from domepilot.engine.render.programs import program, set_uniform
 from domepilot.engine.render.view import SURFACES, BodyView
 
 FULLSCREEN_DEG = 40.0
@@ -75,8 +75,6 @@ class BodyLayer:
     """GL side of the bodies: programs, the unit quad and per-frame instance buffers."""
 
     def __init__(self, ctx: Any, quad: Any) -> None:
-        from domepilot.engine.render.programs import program
-
         self.ctx = ctx
         self.prog = program(ctx, "body.vert", "body.frag",
                             frag_includes=("common.glsl", "noise.glsl"))

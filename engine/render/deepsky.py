@@ -36,6 +36,7 @@ import numpy as np
 
 from domepilot.engine.frozen import freeze_arrays
 from domepilot.engine.render.instances import InstanceBuffers
+from domepilot.engine.render.programs import program
 from domepilot.engine.render.stars import PARSEC_M, catalogue_weight
 
 # ICRS -> Galactic (rows: towards the Galactic Centre, towards l = 90 deg, the north Galactic pole).
@@ -159,8 +160,6 @@ class GalaxyLayer:
     _names = ("i_center", "i_normal", "i_axis", "i_shape", "i_params", "i_color")
 
     def __init__(self, ctx: Any, quad: Any) -> None:
-        from domepilot.engine.render.programs import program
-
         self.ctx = ctx
         self.quad = quad
         self.prog = program(ctx, "galaxy.vert", "galaxy.frag")

@@ -16,6 +16,7 @@ import numpy as np
 
 from domepilot.engine.render.bodies import MIN_DOT_MAX_DISTANCE_M
 from domepilot.engine.render.instances import InstanceBuffers
+from domepilot.engine.render.programs import program
 from domepilot.engine.render.stars import catalogue_weight, sun_star_weight
 from domepilot.engine.render.view import BodyView, MarkerView, SpriteView, TrailView
 
@@ -128,8 +129,6 @@ class _VertexLayer:
     layout: tuple[str, ...] = ()   # moderngl buffer format, then the attribute names
 
     def __init__(self, ctx: Any, vertex_shader: str, fragment_shader: str) -> None:
-        from domepilot.engine.render.programs import program
-
         self.ctx = ctx
         self.prog = program(ctx, vertex_shader, fragment_shader)
         self.buf = None
@@ -195,8 +194,6 @@ class SpriteLayer:
     """Instanced soft sprites from :func:`sprite_rows` rows."""
 
     def __init__(self, ctx: Any, quad: Any) -> None:
-        from domepilot.engine.render.programs import program
-
         self.ctx = ctx
         self.quad = quad
         self.prog = program(ctx, "sprite.vert", "sprite.frag")

@@ -22,6 +22,7 @@ from typing import Any
 import numpy as np
 
 from domepilot.engine.errors import RenderError
+from domepilot.engine.optional import import_optional
 from domepilot.engine.render.settings import RenderSettingsError
 
 FORMATS = ("png", "jpg", "tga", "mp4")
@@ -163,8 +164,6 @@ class FrameWriter:
         if self._video_error is not None:
             raise RenderError(f"video encoding failed: {self._video_error}")
         if self._video is None:
-            from domepilot.engine.optional import import_optional
-
             imageio_ffmpeg = import_optional("imageio_ffmpeg", "video", "mp4 output")
             h, w = img.shape[:2]
             if w % 2 or h % 2:

@@ -17,9 +17,12 @@ import numpy as np
 
 from domepilot.engine.errors import RenderError
 from domepilot.engine.render.bodies import BodyLayer, body_instances
-from domepilot.engine.render.deepsky import galaxy_rows
+from domepilot.engine.render.context import is_software_renderer, open_context
+from domepilot.engine.render.cubemap import GL_TEXTURE_CUBE_MAP_SEAMLESS, CubeTarget
+from domepilot.engine.render.deepsky import GalaxyLayer, galaxy_rows
+from domepilot.engine.render.markers import LineLayer, PointLayer, SpriteLayer, marker_rows, sprite_rows, trail_segments
 from domepilot.engine.render.overlay import check_fade, debug_markers, debug_segments
-from domepilot.engine.render.programs import set_uniform
+from domepilot.engine.render.programs import program, set_uniform
 from domepilot.engine.render.projections import (
     cube_frame,
     default_face_px,
@@ -29,6 +32,8 @@ from domepilot.engine.render.projections import (
     needed_faces,
 )
 from domepilot.engine.render.settings import RenderSettings
+from domepilot.engine.render.stars import StarRows
+from domepilot.engine.render.surfaces import MapTextures, ring_texture_span
 from domepilot.engine.render.view import FrameView
 
 # Logarithmic depth range: 1 cm to 1e27 m (beyond the observable universe).
@@ -51,7 +56,6 @@ def _fov_deg(settings: RenderSettings) -> float:
 
 def set_projector_uniforms(prog: Any, settings: RenderSettings) -> None:
     """The uniforms of ``shaders/projector.glsl`` (and ``u_size``) for the settings' frame."""
-    from domepilot.engine.render.programs import set_uniform
 
     frame = settings.projector_frame
     width, height = settings.output_size
@@ -92,8 +96,6 @@ class Renderer:
     def ctx(self) -> Any:
         """The moderngl context (created on first use)."""
         if self._ctx is None:
-            from domepilot.engine.render.context import open_context
-
             self._ctx = open_context(self.settings.backend)
         return self._ctx
 
@@ -108,12 +110,6 @@ class Renderer:
             return
         import moderngl
 
-        from domepilot.engine.render.cubemap import GL_TEXTURE_CUBE_MAP_SEAMLESS
-        from domepilot.engine.render.deepsky import GalaxyLayer
-        from domepilot.engine.render.markers import LineLayer, PointLayer, SpriteLayer
-        from domepilot.engine.render.programs import program
-        from domepilot.engine.render.stars import StarRows
-
         s = self.settings
         ctx = self.ctx
         ctx.enable(moderngl.PROGRAM_POINT_SIZE)
@@ -124,7 +120,6 @@ class Renderer:
         self._lines = LineLayer(ctx)
         self._sprites = SpriteLayer(ctx, self._quad)
         self._galaxies = GalaxyLayer(ctx, self._quad)
-        from domepilot.engine.render.surfaces import MapTextures
 
         self._maps = MapTextures(ctx, s.maps_dir)
         # Stars in 3D: rows follow the camera (recomputed only when it has moved enough).
@@ -181,7 +176,6 @@ class Renderer:
     def _use_table(self) -> bool:
         if self._direction_table is not None:
             return self._direction_table
-        from domepilot.engine.render.context import is_software_renderer
 
         return is_software_renderer(str(self.ctx.info["GL_RENDERER"]))
 
@@ -193,8 +187,6 @@ class Renderer:
         return self._dirs is not None
 
     def _final_program(self, q: np.ndarray, defines: tuple[str, ...]) -> tuple[Any, Any]:
-        from domepilot.engine.render.programs import program
-
         s = self.settings
         prog = program(self.ctx, "image.vert", "final.frag", (), ("projector.glsl",), defines)
         vao = self.ctx.vertex_array(prog, [(self._final_buf, "2f", "in_corner")])
@@ -206,8 +198,6 @@ class Renderer:
         return prog, vao
 
     def _make_cube(self, face_px: int) -> None:
-        from domepilot.engine.render.cubemap import CubeTarget
-
         s = self.settings
         self._cube = CubeTarget(self.ctx, face_px)
         self._cube_px = face_px
@@ -344,8 +334,6 @@ class Renderer:
             self._resample(fade, into)
 
     def _upload(self, view: FrameView, cam: np.ndarray) -> None:
-        from domepilot.engine.render.markers import marker_rows, sprite_rows, trail_segments
-
         s = self.settings
         pix = self.pixel_rad
         mapped = {b.id for b in view.bodies if b.surface not in ("sun", "star") and self._maps.maps(b.id).day}
@@ -357,8 +345,6 @@ class Renderer:
         ring_map = self._maps.maps(ringed[0].id).rings if ringed else None
         self._ring_tex = self._maps.texture(ring_map, "RGBA")
         if self._ring_tex is not None:
-            from domepilot.engine.render.surfaces import ring_texture_span
-
             set_uniform(self._bodies.ring_prog, "u_ring_tex_span", ring_texture_span(ring_map, *ringed[0].rings_m))
         far, glow = sprite_rows(view.sprites, view.bodies, cam, pix)
         self._sprites.upload("far", far)

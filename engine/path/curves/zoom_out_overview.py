@@ -86,7 +86,7 @@ class ZoomOutOverview(Curve):
         delta = ctx.node_delta_m
         d = float(np.linalg.norm(delta))
         if d <= 1e-9 * max(ctx.start.node_radius_m, ctx.end.node_radius_m):
-            from domepilot.engine.path.curves.avoid_collision import AvoidCollision
+            from domepilot.engine.path.curves.avoid_collision import AvoidCollision  # here: cycle
             return AvoidCollision().build(ctx)
         line = delta / d
         s, e = ctx.start.offset_m, ctx.end.offset_m
