@@ -8,6 +8,8 @@ The front door exports the few names a user needs::
 Rendering (moderngl) lives in :mod:`engine.render` and is imported only when used.
 """
 
+from typing import Any
+
 from domepilot.engine.camera import Pose
 from domepilot.engine.errors import EngineError
 from domepilot.engine.navstate import NavigationState
@@ -17,7 +19,7 @@ from domepilot.engine.scene import Scene
 __all__ = ["Scene", "Pose", "NavigationState", "Profile", "load_profile", "EngineError", "create_path"]
 
 
-def __getattr__(name: str):
+def __getattr__(name: str) -> Any:
     # The path engine is imported on first use so `import engine` stays light.
     if name in ("create_path", "Path"):
         from domepilot.engine import path as _path  # here: the path engine on first use (import stays light)

@@ -42,13 +42,15 @@ ROOT_ID = "SolarSystemBarycenter"
 
 
 def _node(id_: str, name: str, parent: str | None, kind: str, tags: tuple[str, ...], radius_m: float,
-             model: PositionModel, color_rgb=(0.7, 0.7, 0.7), valid_from: str | None = None) -> Node:
+             model: PositionModel, color_rgb: tuple[float, float, float] = (0.7, 0.7, 0.7),
+             valid_from: str | None = None) -> Node:
     """A built-in node; ``valid_from`` is an ISO-8601 UTC time or None."""
-    return Node(id_, name, parent, kind, tags, radius_m, model, tuple(color_rgb),
+    return Node(id_, name, parent, kind, tags, radius_m, model, color_rgb,
                 parse_time(valid_from) if valid_from else None)
 
 
-def _planet(id_, naif_bary, naif_body, radius_km, tags, color):
+def _planet(id_: str, naif_bary: int, naif_body: int | None, radius_km: float, tags: tuple[str, ...],
+            color: tuple[float, float, float]) -> Node:
     segments = ((0, naif_bary), (naif_bary, naif_body)) if naif_body else ((0, naif_bary),)
     return _node(id_, id_, ROOT_ID, "planet", ("planet_solarSystem",) + tags, radius_km * KM,
                     EphemerisChain(segments), color)
@@ -124,5 +126,6 @@ def _voyager1() -> LinearMotion:
     epoch = parse_time("2025-01-01T00:00:00Z")
     direction = radec_vector_m(258.25, 12.0, 1.0)
     speed_m_s = 16.99e3
-    return LinearMotion(tuple(166.4 * AU_M * c for c in direction),
-                        tuple(speed_m_s * c for c in direction), epoch)
+    x, y, z = direction
+    return LinearMotion((166.4 * AU_M * x, 166.4 * AU_M * y, 166.4 * AU_M * z),
+                        (speed_m_s * x, speed_m_s * y, speed_m_s * z), epoch)

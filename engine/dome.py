@@ -21,6 +21,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import numpy.typing as npt
 
 
 def dome_axes_local(tilt_deg: float = 0.0) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -42,15 +43,16 @@ def local_to_dome(direction_local: np.ndarray, tilt_deg: float = 0.0) -> tuple[n
     return az, el
 
 
-def dome_to_local(azimuth_deg, elevation_deg, tilt_deg: float = 0.0) -> np.ndarray:
+def dome_to_local(azimuth_deg: npt.ArrayLike, elevation_deg: npt.ArrayLike, tilt_deg: float = 0.0) -> np.ndarray:
     """Camera-local unit direction(s) for dome azimuth/elevation in degrees."""
     zenith, front, right = dome_axes_local(tilt_deg)
     az = np.radians(np.asarray(azimuth_deg, dtype=float))[..., None]
     el = np.radians(np.asarray(elevation_deg, dtype=float))[..., None]
-    return np.cos(el) * (np.cos(az) * front + np.sin(az) * right) + np.sin(el) * zenith
+    result: np.ndarray = np.cos(el) * (np.cos(az) * front + np.sin(az) * right) + np.sin(el) * zenith
+    return result
 
 
-def dome_to_pixel(azimuth_deg, elevation_deg, size_px: int, fov_deg: float = 180.0) -> tuple[np.ndarray, np.ndarray]:
+def dome_to_pixel(azimuth_deg: npt.ArrayLike, elevation_deg: npt.ArrayLike, size_px: int, fov_deg: float = 180.0) -> tuple[np.ndarray, np.ndarray]:
     """Domemaster pixel coordinates (x right, y down, pixel centres at +0.5) of dome directions."""
     radius = 0.5 * size_px * (90.0 - np.asarray(elevation_deg, dtype=float)) / (0.5 * fov_deg)
     az = np.radians(np.asarray(azimuth_deg, dtype=float))

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import os
 from functools import lru_cache
+from typing import Any
 
 import numpy as np
 
@@ -20,7 +21,7 @@ KM = 1000.0
 
 
 @lru_cache(maxsize=1)
-def kernel():
+def kernel() -> Any:   # jplephem.spk.SPK (jplephem has no type hints)
     """The opened DE421 SPK kernel (jplephem), loaded once per process."""
     import warnings
 

@@ -129,7 +129,7 @@ class CollisionError(PathError):
     """No construction keeps a flight clear of a body (names the segment, the body and the
     shortfall). ``path`` is the best flight found, for study (``plan --allow-collision``)."""
 
-    def __init__(self, message: str, path=None) -> None:
+    def __init__(self, message: str, path: Any = None) -> None:   # an engine.path.Path
         super().__init__(message)
         self.path = path
 

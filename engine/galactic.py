@@ -27,6 +27,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import numpy.typing as npt
 from scipy.spatial.transform import Rotation
 
 _ARCSEC_RAD = math.pi / (180.0 * 3600.0)
@@ -58,7 +59,8 @@ def _icrf_to_galactic_matrix() -> np.ndarray:
     # Re-orthonormalise (the product of 7 rotations drifts by ~1e-16) so that the scipy Rotation
     # and the matrix are the same map to the last bit that matters.
     u, _s, vt = np.linalg.svd(m)
-    return u @ vt
+    result: np.ndarray = u @ vt
+    return result
 
 
 #: v_galactic = ICRF_TO_GALACTIC @ v_icrf (3x3, rows are the Galactic axes in ICRF).
@@ -69,14 +71,16 @@ ICRF_TO_GALACTIC.setflags(write=False)
 ICRF_TO_GALACTIC_ROTATION: Rotation = Rotation.from_matrix(ICRF_TO_GALACTIC.copy())
 
 
-def to_galactic(vectors_icrf) -> np.ndarray:
+def to_galactic(vectors_icrf: npt.ArrayLike) -> np.ndarray:
     """ICRF components (..., 3) -> Galactic components (OpenSpace world axes)."""
-    return np.asarray(vectors_icrf, float) @ ICRF_TO_GALACTIC.T
+    result: np.ndarray = np.asarray(vectors_icrf, float) @ ICRF_TO_GALACTIC.T
+    return result
 
 
-def from_galactic(vectors_galactic) -> np.ndarray:
+def from_galactic(vectors_galactic: npt.ArrayLike) -> np.ndarray:
     """Galactic components (OpenSpace world axes) (..., 3) -> ICRF components."""
-    return np.asarray(vectors_galactic, float) @ ICRF_TO_GALACTIC
+    result: np.ndarray = np.asarray(vectors_galactic, float) @ ICRF_TO_GALACTIC
+    return result
 
 
 def rotation_to_galactic(rotation_icrf: Rotation) -> Rotation:

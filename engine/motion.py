@@ -12,12 +12,13 @@ import math
 from dataclasses import dataclass, field
 from functools import cached_property
 from pathlib import Path
-from typing import Protocol
+from typing import Any, Protocol
 
 import numpy as np
 from scipy.spatial.transform import Rotation
 
 from domepilot.engine.ephemeris import segment_position_m
+from domepilot.engine.errors import SceneError
 from domepilot.engine.timeutil import SECONDS_PER_DAY, parse_time, timescale
 
 AU_M = 149_597_870_700.0
@@ -31,6 +32,7 @@ class Evaluator(Protocol):
     def positions(self, node_id: str, t_tdb_s: np.ndarray) -> np.ndarray: ...
     def body_rotation(self, node_id: str, t_tdb_s: np.ndarray | float | None = None) -> Rotation | None: ...
     def equator_rotation(self, node_id: str, t_tdb_s: np.ndarray) -> Rotation: ...
+    def local_offset(self, node_id: str, t_tdb_s: np.ndarray) -> np.ndarray: ...
 
 
 class PositionModel(Protocol):
@@ -43,7 +45,7 @@ class PositionModel(Protocol):
 class Origin:
     """The root of the scene graph (the solar-system barycentre): always at zero."""
 
-    def offset_m(self, ctx, t_tdb_s):
+    def offset_m(self, ctx: Evaluator, t_tdb_s: np.ndarray) -> np.ndarray:
         return np.zeros((np.size(t_tdb_s), 3))
 
 
@@ -57,7 +59,7 @@ class EphemerisChain:
     segments: tuple[tuple[int, int], ...]
     signs: tuple[float, ...] = ()
 
-    def offset_m(self, ctx, t_tdb_s):
+    def offset_m(self, ctx: Evaluator, t_tdb_s: np.ndarray) -> np.ndarray:
         t = np.atleast_1d(np.asarray(t_tdb_s, dtype=float))
         total = np.zeros((t.size, 3))
         signs = self.signs or (1.0,) * len(self.segments)
@@ -72,7 +74,7 @@ class Fixed:
 
     offset: tuple[float, float, float]
 
-    def offset_m(self, ctx, t_tdb_s):
+    def offset_m(self, ctx: Evaluator, t_tdb_s: np.ndarray) -> np.ndarray:
         return np.broadcast_to(np.asarray(self.offset, dtype=float), (np.size(t_tdb_s), 3)).copy()
 
 
@@ -93,7 +95,8 @@ def solve_kepler(mean_anomaly_rad: np.ndarray, e: float) -> np.ndarray:
         ecc = ecc - step
         if np.max(np.abs(step)) < 1e-14:
             break
-    return ecc
+    result: np.ndarray = ecc
+    return result
 
 
 @dataclass(frozen=True, eq=False)
@@ -136,13 +139,15 @@ class Kepler:
         y = a * math.sqrt(1.0 - e * e) * np.sin(ecc)
         return np.stack([x, y, np.zeros_like(x)], axis=-1)
 
-    def offset_m(self, ctx, t_tdb_s):
+    def offset_m(self, ctx: Evaluator, t_tdb_s: np.ndarray) -> np.ndarray:
         t = np.atleast_1d(np.asarray(t_tdb_s, dtype=float))
-        in_plane = self._orbit_rotation.apply(self.perifocal_m(t))
+        in_plane: np.ndarray = self._orbit_rotation.apply(self.perifocal_m(t))
         if self.plane == "equator":
-            return ctx.equator_rotation(self.parent, t).apply(in_plane)
+            result: np.ndarray = ctx.equator_rotation(self.parent, t).apply(in_plane)
+            return result
         if self.plane == "ecliptic":
-            return ECLIPTIC_TO_ICRF.apply(in_plane)
+            result = ECLIPTIC_TO_ICRF.apply(in_plane)
+            return result
         return in_plane
 
 
@@ -162,7 +167,7 @@ class BarycentreToBody:
     moon: str
     mass_ratio: float
 
-    def offset_m(self, ctx, t_tdb_s):
+    def offset_m(self, ctx: Evaluator, t_tdb_s: np.ndarray) -> np.ndarray:
         t = np.atleast_1d(np.asarray(t_tdb_s, dtype=float))
         moon_offset = ctx.local_offset(self.moon, t)
         return self.barycentre.offset_m(ctx, t) - self.mass_ratio * moon_offset
@@ -188,9 +193,11 @@ class SurfaceSite:
         r = self.body_radius_m + self.altitude_m
         return r * np.array([math.cos(lat) * math.cos(lon), math.cos(lat) * math.sin(lon), math.sin(lat)])
 
-    def offset_m(self, ctx, t_tdb_s):
+    def offset_m(self, ctx: Evaluator, t_tdb_s: np.ndarray) -> np.ndarray:
         t = np.atleast_1d(np.asarray(t_tdb_s, dtype=float))
         rot = ctx.body_rotation(self.body, t)
+        if rot is None:
+            raise SceneError(f"a surface site on {self.body}: that body has no rotation model")
         return np.atleast_2d(rot.apply(self.body_fixed_m()))
 
 
@@ -204,7 +211,7 @@ class TwoLineElements:
     tle_file: str
 
     @cached_property
-    def _satellite(self):
+    def _satellite(self) -> Any:   # skyfield.sgp4lib.EarthSatellite (no type hints)
         from skyfield.api import EarthSatellite
 
         lines = [ln.strip() for ln in Path(self.tle_file).read_text().splitlines() if ln.strip()]
@@ -214,9 +221,9 @@ class TwoLineElements:
     def epoch_tdb_s(self) -> float:
         """The element set's epoch, J2000 TDB seconds."""
         t = self._satellite.epoch
-        return ((t.whole - 2451545.0) + t.tdb_fraction) * SECONDS_PER_DAY
+        return float(((t.whole - 2451545.0) + t.tdb_fraction) * SECONDS_PER_DAY)
 
-    def offset_m(self, ctx, t_tdb_s):
+    def offset_m(self, ctx: Evaluator, t_tdb_s: np.ndarray) -> np.ndarray:
         t = np.atleast_1d(np.asarray(t_tdb_s, dtype=float))
         ts = timescale()
         sky_t = ts.tdb_jd(2451545.0, t / SECONDS_PER_DAY)
@@ -232,9 +239,10 @@ class LinearMotion:
     velocity_m_s: tuple[float, float, float]
     epoch_tdb_s: float
 
-    def offset_m(self, ctx, t_tdb_s):
+    def offset_m(self, ctx: Evaluator, t_tdb_s: np.ndarray) -> np.ndarray:
         t = np.atleast_1d(np.asarray(t_tdb_s, dtype=float))
-        return np.asarray(self.position_m) + np.outer(t - self.epoch_tdb_s, self.velocity_m_s)
+        result: np.ndarray = np.asarray(self.position_m) + np.outer(t - self.epoch_tdb_s, self.velocity_m_s)
+        return result
 
 
 @dataclass(frozen=True)
@@ -251,7 +259,7 @@ class SunEarthL2Halo:
     halo_period_s: float = 180.0 * SECONDS_PER_DAY
     epoch_tdb_s: float = field(default_factory=lambda: parse_time("2022-01-24T00:00:00Z"))
 
-    def offset_m(self, ctx, t_tdb_s):
+    def offset_m(self, ctx: Evaluator, t_tdb_s: np.ndarray) -> np.ndarray:
         t = np.atleast_1d(np.asarray(t_tdb_s, dtype=float))
         away = ctx.positions("Earth", t) - ctx.positions("Sun", t)
         away /= np.linalg.norm(away, axis=1, keepdims=True)
@@ -259,6 +267,7 @@ class SunEarthL2Halo:
         side = np.cross(ecliptic_pole, away)
         side /= np.linalg.norm(side, axis=1, keepdims=True)
         phase = 2.0 * np.pi * (t - self.epoch_tdb_s) / self.halo_period_s
-        return (self.l2_distance_m * away
-                + self.halo_radius_m * (np.cos(phase)[:, None] * side
-                                        + np.sin(phase)[:, None] * ecliptic_pole))
+        halo: np.ndarray = (self.l2_distance_m * away
+                            + self.halo_radius_m * (np.cos(phase)[:, None] * side
+                                                    + np.sin(phase)[:, None] * ecliptic_pole))
+        return halo

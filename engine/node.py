@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Any
 
 from domepilot.engine.motion import PositionModel
 
@@ -30,7 +31,7 @@ class Node:
     color_rgb: tuple[float, float, float] = (0.7, 0.7, 0.7)
     valid_from_tdb_s: float | None = None
 
-    def to_json(self) -> dict:
+    def to_json(self) -> dict[str, Any]:
         """The node's static description (no position)."""
         return {"id": self.id, "name": self.name, "parent": self.parent, "kind": self.kind,
                 "tags": list(self.tags), "radius": self.radius_m}

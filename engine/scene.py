@@ -143,7 +143,8 @@ class Scene:
         """World position (3,) in metres; ``None`` = the scene time (cached)."""
         if t_tdb_s is None:
             return self._positions_now[self.node(node_id).id].copy()
-        return self.positions(node_id, [float(t_tdb_s)])[0]
+        result: np.ndarray = self.positions(node_id, [float(t_tdb_s)])[0]
+        return result
 
     @cached_property
     def _positions_now(self) -> dict[str, np.ndarray]:
@@ -204,10 +205,12 @@ class Scene:
         v = self.position("Sun") - np.asarray(point_m, dtype=float)
         n = np.linalg.norm(v)
         if n > 0:
-            return v / n
+            result: np.ndarray = v / n
+            return result
         # At the Sun's centre every direction is sunward; the ecliptic pole is a stable choice.
 
-        return ECLIPTIC_TO_ICRF.apply([0.0, 0.0, 1.0])
+        pole: np.ndarray = ECLIPTIC_TO_ICRF.apply([0.0, 0.0, 1.0])
+        return pole
 
     # -- collision index --------------------------------------------------------------------
 

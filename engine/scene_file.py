@@ -71,7 +71,7 @@ def _number(p, i, nid, table: dict, key: str, *, positive=False, default=None,
             minimum: float | None = None, maximum: float | None = None) -> float:
     if key not in table:
         if default is not None:
-            return default
+            return float(default)
         raise _err(p, i, key, "is required", nid)
     v = table[key]
     if not is_real(v):

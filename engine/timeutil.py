@@ -12,6 +12,9 @@ import math
 import re
 from datetime import UTC, datetime
 from functools import lru_cache
+from typing import Any, TypeVar
+
+import numpy as np
 
 from domepilot.engine.errors import TimeFormatError
 
@@ -19,11 +22,13 @@ J2000_JD = 2451545.0
 SECONDS_PER_DAY = 86400.0
 DEFAULT_EPOCH_ISO = "2026-12-14T20:00:00Z"
 
+_T = TypeVar("_T", float, np.ndarray)   # a time or an array of times
+
 _NUMBER = re.compile(r"^[+-]?(\d+(\.\d*)?|\.\d+)([eE][+-]?\d+)?$")
 
 
 @lru_cache(maxsize=1)
-def timescale():
+def timescale() -> Any:   # skyfield.timelib.Timescale (skyfield has no type hints)
     """Skyfield's timescale from its built-in tables (no network)."""
     from skyfield.api import load
 
@@ -73,7 +78,7 @@ def tdb_jd_to_s(whole: float, fraction: float = 0.0) -> float:
     return ((whole - J2000_JD) + fraction) * SECONDS_PER_DAY
 
 
-def tdb_s_to_jd(t_tdb_s):
+def tdb_s_to_jd(t_tdb_s: _T) -> tuple[float, _T]:
     """Two-part TDB Julian date ``(whole, fraction)`` for J2000 seconds (scalars or arrays)."""
     days = t_tdb_s / SECONDS_PER_DAY
     return J2000_JD, days
@@ -92,4 +97,4 @@ def to_iso(t_tdb_s: float) -> str:
     text = dt.strftime("%Y-%m-%dT%H:%M:%S")
     if dt.microsecond:
         text += f".{dt.microsecond // 1000:03d}"
-    return text + "Z"
+    return str(text + "Z")
