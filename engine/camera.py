@@ -148,7 +148,7 @@ def quat_wxyz(rot: Rotation) -> np.ndarray:
 
 def rotation_from_wxyz(q: np.ndarray) -> Rotation:
     """Rotation from quaternion(s) ``(w, x, y, z)``; normalises the input."""
-    return Rotation.from_quat(np.array(q, dtype=float), scalar_first=True)   # a copy: SciPy 1.14 refuses read-only arrays
+    return Rotation.from_quat(np.asarray(q, dtype=float), scalar_first=True)
 
 
 def forward_of(rot: Rotation) -> np.ndarray:
