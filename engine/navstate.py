@@ -22,7 +22,7 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from scipy.spatial.transform import Rotation
@@ -34,6 +34,9 @@ from domepilot.engine.frozen import freeze_arrays
 from domepilot.engine.galactic import ICRF_TO_GALACTIC_ROTATION, WORLD_UP_ICRF
 from domepilot.engine.timeutil import parse_time, to_iso
 from domepilot.values import is_real
+
+if TYPE_CHECKING:  # the scene reads no navigation state; only the type is needed here
+    from domepilot.engine.scene import Scene
 
 ROOT_FRAME = "Root"
 # No camera is farther from its anchor than the observable universe is wide (radius about
@@ -199,7 +202,7 @@ class NavigationState:
         """The state's timestamp as J2000 TDB seconds, or None."""
         return None if self.timestamp is None else parse_time(self.timestamp)
 
-    def to_pose(self, scene, t_tdb_s: float | None = None, where: str = "navigation state") -> Pose:
+    def to_pose(self, scene: Scene, t_tdb_s: float | None = None, where: str = "navigation state") -> Pose:
         """The world camera pose this state describes, at ``t_tdb_s`` (default: the scene time).
         An ``Anchor`` of ``"Root"`` (OpenSpace's scene root, as its empty profile has) is the
         solar-system barycentre, with Root's (Galactic) axes as the default reference frame."""
@@ -221,7 +224,7 @@ class NavigationState:
         return Pose(anchor_pos + frame.apply(pos_rf), rotation, anchor)
 
     @classmethod
-    def from_pose(cls, pose: Pose, scene, anchor: str, reference_frame: str | None = None,
+    def from_pose(cls, pose: Pose, scene: Scene, anchor: str, reference_frame: str | None = None,
                   t_tdb_s: float | None = None, with_timestamp: bool = False) -> NavigationState:
         """The navigation state (yaw/pitch form, no aim) that reproduces ``pose`` exactly."""
         anchor_id = scene.node(anchor).id
@@ -255,13 +258,13 @@ def _node_id(identifier: str) -> str:
     return domepilot_node(identifier)
 
 
-def model_frame_rotation(scene, node_id: str, t_tdb_s: float | None = None) -> Rotation:
+def model_frame_rotation(scene: Scene, node_id: str, t_tdb_s: float | None = None) -> Rotation:
     """Node ``node_id``'s model frame -> world (ICRF), as OpenSpace's ``modelTransform()`` rotates:
     its IAU body frame, or OpenSpace's world axes (Galactic) for a node without a rotation model."""
     return _frame_rotation(scene, node_id, t_tdb_s, "node")
 
 
-def _frame_rotation(scene, frame: str, t_tdb_s: float | None, where: str) -> Rotation:
+def _frame_rotation(scene: Scene, frame: str, t_tdb_s: float | None, where: str) -> Rotation:
     """Reference frame axes -> world (ICRF): a body's IAU frame; OpenSpace's world axes (Galactic)
     for 'Root' and for nodes without a rotation model, whose OpenSpace rotation is the root's."""
     galactic = ICRF_TO_GALACTIC_ROTATION.inv()

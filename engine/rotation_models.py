@@ -33,7 +33,7 @@ class LinearRotationModel:
     w0: float
     w1: float
 
-    def angles_deg(self, t_tdb_s: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    def angles_deg(self, t_tdb_s: np.ndarray | float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Pole RA, pole Dec and prime meridian angle, degrees, at J2000 TDB seconds."""
         d = np.asarray(t_tdb_s, dtype=float) / SECONDS_PER_DAY
         T = d / DAYS_PER_CENTURY
@@ -50,7 +50,7 @@ class LinearRotationModel:
 class MoonRotationModel(LinearRotationModel):
     """The Moon's IAU model with its largest periodic terms E1..E4."""
 
-    def angles_deg(self, t_tdb_s):
+    def angles_deg(self, t_tdb_s: np.ndarray | float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         d = np.asarray(t_tdb_s, dtype=float) / SECONDS_PER_DAY
         T = d / DAYS_PER_CENTURY
         e = np.radians([
@@ -72,7 +72,7 @@ class MoonRotationModel(LinearRotationModel):
 class NeptuneRotationModel(LinearRotationModel):
     """Neptune's IAU model with its pole nutation term N = 357.85 + 52.316 T."""
 
-    def angles_deg(self, t_tdb_s):
+    def angles_deg(self, t_tdb_s: np.ndarray | float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         d = np.asarray(t_tdb_s, dtype=float) / SECONDS_PER_DAY
         T = d / DAYS_PER_CENTURY
         n = np.radians(357.85 + 52.316 * T)
@@ -94,7 +94,7 @@ class SatelliteRotationModel(LinearRotationModel):
     dec_cos: tuple[float, ...] = ()
     pm_sin: tuple[float, ...] = ()
 
-    def angles_deg(self, t_tdb_s: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    def angles_deg(self, t_tdb_s: np.ndarray | float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         a, dec, w = super().angles_deg(t_tdb_s)
         T = np.asarray(t_tdb_s, dtype=float) / SECONDS_PER_DAY / DAYS_PER_CENTURY
         for (j0, j1), ra_k, dec_k, pm_k in zip(self.angles, self.ra_sin, self.dec_cos, self.pm_sin):
