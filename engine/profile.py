@@ -10,6 +10,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, fields
 from pathlib import Path
+from typing import Any
 
 from domepilot import limits as _limits
 from domepilot.engine.easing import EASINGS
@@ -66,12 +67,12 @@ class Profile:
         """Angular acceleration limit in rad/s^2."""
         return math.radians(self.max_angular_accel_deg_s2)
 
-    def to_json(self) -> dict:
+    def to_json(self) -> dict[str, Any]:
         """All fields, for reports."""
         return {f.name: getattr(self, f.name) for f in fields(self)}
 
 
-_FIELD_TYPES = {f.name: f.type for f in fields(Profile)}
+_FIELD_TYPES: dict[str, str] = {f.name: str(f.type) for f in fields(Profile)}   # annotations are strings here
 
 
 def profiles_dir() -> Path:
@@ -107,7 +108,7 @@ def _parse(path: Path) -> Profile:
     text = read_utf8(path, "a display profile file", error=lambda f, m: ProfileError(f"{f}: {m}"))
     from domepilot.userfile import load_toml  # here: start time, not on the import path of domepilot --help
     data = load_toml(text, path, lambda f, m: ProfileError(f"{f}: {m}"))
-    values: dict = {"name": data.pop("name", path.stem)}
+    values: dict[str, Any] = {"name": data.pop("name", path.stem)}
     for key, value in data.items():
         kind = _FIELD_TYPES.get(key)
         if kind is None:
@@ -130,7 +131,7 @@ def _parse(path: Path) -> Profile:
     return Profile(**values)
 
 
-def _check(path: Path, key: str, value, kind: str):
+def _check(path: Path, key: str, value: Any, kind: str) -> Any:
     if kind == "bool":
         if not isinstance(value, bool):
             raise ProfileError(f"{path}: key {key!r}: expected true or false, got {value!r}")
@@ -162,7 +163,7 @@ MAX_IMAGE_PX = _limits.MAX_IMAGE_PX
 MAX_FISHEYE_FOV_DEG = 250.0
 
 
-def _check_projector_key(path: Path, key: str, value):
+def _check_projector_key(path: Path, key: str, value: Any) -> bool | int | float:
     """One projector-frame key on its own: its type and range."""
     if key in ("flip_x", "flip_y"):
         if not isinstance(value, bool):
@@ -182,7 +183,7 @@ def _check_projector_key(path: Path, key: str, value):
     return float(value)      # circle_x_px, circle_y_px: checked against the frame below
 
 
-def _check_projector(path: Path, values: dict) -> None:
+def _check_projector(path: Path, values: dict[str, Any]) -> None:
     """The keys that only make sense together: a fisheye, both sides of the frame, the circle's
     centre inside it, the circle's size and field of view."""
     given = [k for k in PROJECTOR_KEYS if k in values]
