@@ -291,11 +291,15 @@ def _marks(logical: str, index: int, count: int) -> tuple[int | None, int | None
     return index, (index + 1 if index + 1 < count else None)
 
 
-def comfort_warnings(show: Any, plans: Sequence[Any], profile: Any) -> list[str]:
+def comfort_warnings(show: Any, plans: Sequence[Any], profile: Any,
+                     cancelled: Callable[[], bool] = lambda: False) -> list[str]:
     """The preflight's comfort findings per cue (limit violations first, then warnings), as
-    ``cue N 'name': ...`` lines, from the same report as ``domepilot check``."""
+    ``cue N 'name': ...`` lines, from the same report as ``domepilot check``. ``cancelled`` is
+    asked before each cue: when it says yes the lines so far are returned."""
     out: list[str] = []
     for cue, plan in zip(show.cues, plans):
+        if cancelled():
+            break
         flight = getattr(plan, "flight", None)
         if flight is None:
             continue

@@ -25,6 +25,7 @@ log = logging.getLogger("console.operator")
 
 REFRESH_PER_SECOND = 10.0
 PLAIN_EVERY_S = 10.0
+WORKER_JOIN_S = 30.0       # a worker stops after its current cue's report (about a second)
 
 
 class OperatorView:
@@ -44,6 +45,7 @@ class OperatorView:
         self.wall_clock = wall_clock
         self.latest: OperatorSnapshot | None = None
         self._live: Any = None
+        self._workers: list[tuple[threading.Thread, threading.Event]] = []
         self._next_build_s = 0.0
         self._next_plain_s = 0.0
         self._failed = False
@@ -97,8 +99,17 @@ class OperatorView:
             self.frame(index, frame)
         return both
 
+    def background(self, thread: threading.Thread, stop: threading.Event) -> None:
+        """A worker of this view that :meth:`close` stops (``stop`` set) and joins."""
+        self._workers.append((thread, stop))
+
     def close(self) -> None:
-        """Show the last state and stop the display (safe to call twice)."""
+        """Stop the view's workers, show the last state and stop the display (safe to call twice)."""
+        workers, self._workers = self._workers, []
+        for _thread, stop in workers:
+            stop.set()
+        for thread, _stop in workers:
+            thread.join(timeout=WORKER_JOIN_S)
         live, self._live = self._live, None
         try:
             if not self._failed:
@@ -163,11 +174,21 @@ def start_operator_view(show: Any, runner: Any, stream: Any, events: Any, *, pla
                           status=getattr(stream, "status", None), guard=guard)
     events.subscribe(state.on_event)
 
+    stop = threading.Event()
+
     def warnings() -> None:
         try:
-            state.set_warnings(comfort_warnings(show, plans, profile))
+            found = comfort_warnings(show, plans, profile, cancelled=stop.is_set)
+            if not stop.is_set():
+                state.set_warnings(found)
         except Exception:  # noqa: BLE001 - a report failure only costs the warnings
             log.exception("operator view: the comfort report failed")
 
-    threading.Thread(target=warnings, name="operator-warnings", daemon=True).start()
-    return OperatorView(state, live=live, stream=output, say=say).start()
+    # Joined by OperatorView.close(): a thread still inside SciPy's compiled code when the
+    # interpreter exits is killed there, and the C++ runtime aborts the process (exit -6, not
+    # the 130 of a Ctrl-C).
+    thread = threading.Thread(target=warnings, name="operator-warnings", daemon=True)
+    thread.start()
+    view = OperatorView(state, live=live, stream=output, say=say)
+    view.background(thread, stop)
+    return view.start()

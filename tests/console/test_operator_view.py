@@ -275,3 +275,40 @@ def test_status_from_the_command_stream_and_unmapped_inputs(run):
         box.plugged.set()
         wait_for(lambda: state.snapshot().controllers[0].status == "connected")
     assert state.snapshot().controllers[0].status == "closed"
+
+
+def test_closing_the_view_stops_and_joins_its_comfort_report_thread():
+    """Ctrl-C during standby: the comfort report's thread must be done before the interpreter
+    exits (one killed inside SciPy's compiled code aborts the process with SIGABRT)."""
+    import threading
+
+    from domepilot.console.operator.snapshot import comfort_warnings
+    from domepilot.console.operator.view import OperatorView
+
+    asked = []
+
+    class Plan:
+        flight = None
+
+    class Show:
+        cues = [object()] * 3
+
+    assert comfort_warnings(Show(), [Plan()] * 3, None, cancelled=lambda: asked.append(1) or True) == []
+    assert asked == [1]          # asked before the first cue, and it stopped there
+
+    started, release = threading.Event(), threading.Event()
+
+    def worker():
+        started.set()
+        release.wait(5)
+
+    stop = threading.Event()
+    t = threading.Thread(target=worker, daemon=True)
+    t.start()
+    view = OperatorView.__new__(OperatorView)
+    view._workers, view._live, view._failed, view.latest = [], None, True, None
+    view.background(t, stop)
+    started.wait(5)
+    threading.Timer(0.2, release.set).start()
+    view.close()
+    assert stop.is_set() and not t.is_alive()
