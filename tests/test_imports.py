@@ -20,27 +20,7 @@ MARK = "# here:"
 
 #: Engine modules whose function-level imports are still to be moved or explained. The list only
 #: shrinks: a file that has none left must leave it (test_the_to_do_list_only_shrinks).
-ENGINE_TO_DO: frozenset[str] = frozenset({
-    "engine/__init__.py",
-    "engine/behaviors/orbit.py",
-    "engine/formats/gaiasky_path.py",
-    "engine/formats/navigation.py",
-    "engine/formats/openspace_profile.py",
-    "engine/formats/openspace_recording.py",
-    "engine/formats/recorded_flight.py",
-    "engine/motion.py",
-    "engine/navstate.py",
-    "engine/path/curves/zoom_out_overview.py",
-    "engine/path/spec.py",
-    "engine/profile.py",
-    "engine/render/bodies.py",
-    "engine/render/deepsky.py",
-    "engine/render/markers.py",
-    "engine/render/output.py",
-    "engine/render/renderer.py",
-    "engine/scene.py",
-    "engine/scene_file.py",
-})
+ENGINE_TO_DO: frozenset[str] = frozenset()
 
 
 def _is_project(node: ast.Import | ast.ImportFrom) -> bool:
