@@ -87,8 +87,9 @@ def _workload(scene) -> None:
     from domepilot.engine.formats.track import CameraTrack
     from domepilot.engine.navstate import NavigationState
     from domepilot.engine.path import CURVES, create_path
-    from domepilot.engine.render.stars import apparent_stars, load_stars
+    from domepilot.engine.render.stars import apparent_stars, load_catalog, load_stars
     from domepilot.engine.render.view import FrameView, PathDebug
+    from domepilot.engine.scene import Scene
 
     for name in sorted(CURVES):
         path = create_path({"Instructions": [{"TargetType": "Node", "Target": "Moon", "PathType": name}]}, scene)
@@ -104,8 +105,12 @@ def _workload(scene) -> None:
     parse_recording(format_recording(track, scene))
     view = FrameView.from_scene(scene, path.pose(1.0),
                                 debug=PathDebug(geo.positions_m, None, geo.control_points_m[0]))
+    # Built once per process elsewhere (a cached catalogue, a scene's collision index): built
+    # afresh here, whatever ran before this test.
+    load_catalog.cache_clear()
     load_stars()
     apparent_stars(view.camera_position_m, view.sun_position_m, 6.0)
+    Scene.default(at=scene.t_tdb_s).relevant  # noqa: B018 - the index is built on first use
 
 
 def test_frozen_dataclasses_hold_read_only_arrays(scene, monkeypatch):
