@@ -203,15 +203,19 @@ class LiveWindow:
                     self._blit(0, 0, iw, ih, x, y + h, x + w, y, _GL_COLOR_BUFFER_BIT,
                                _GL_NEAREST if (w, h) == (iw, ih) else _GL_LINEAR)
                     self._bind(_GL_READ_FRAMEBUFFER, 0)
-                self.draw_overlay()
-                error = self.ctx.error
-                if error != "GL_NO_ERROR":
-                    raise WindowLost(f"{self.spec.label}: OpenGL error {error} (context lost?)")
-                self.pg.display.flip()
+                self._overlay_and_flip()
         except WindowLost:
             raise
         except Exception as exc:  # noqa: BLE001 - pygame.error: the display went away
             raise WindowLost(f"{self.spec.label}: {exc}") from None
+
+    def _overlay_and_flip(self) -> None:
+        """The overlay, a check for a lost context, the swap (inside ``with self.ctx``)."""
+        self.draw_overlay()
+        error = self.ctx.error
+        if error != "GL_NO_ERROR":
+            raise WindowLost(f"{self.spec.label}: OpenGL error {error} (context lost?)")
+        self.pg.display.flip()
 
     def picture_rect(self, image_px: tuple[int, int]) -> tuple[int, int, int, int]:
         """Where the picture goes (x, y from the window's bottom left, w, h; px): centred,
@@ -240,11 +244,7 @@ class LiveWindow:
                 screen = self.ctx.screen
                 screen.viewport = (0, 0, *self.size_px)     # the picture's viewport was set
                 screen.use()
-                self.draw_overlay()
-                error = self.ctx.error
-                if error != "GL_NO_ERROR":
-                    raise WindowLost(f"{self.spec.label}: OpenGL error {error} (context lost?)")
-                self.pg.display.flip()
+                self._overlay_and_flip()
         except WindowLost:
             raise
         except Exception as exc:  # noqa: BLE001 - pygame.error: the display went away

@@ -17,24 +17,28 @@ import pytest
 ROOT = Path(__file__).resolve().parents[2]
 
 
-def _array_dataclasses_with_generated_eq() -> list[str]:
-    found = []
-    for path in sorted(ROOT.glob("[ecd]*/**/*.py")):
-        if path.parts[len(ROOT.parts)] not in ("engine", "console", "devices"):
-            continue
-        tree = ast.parse(path.read_text(encoding="utf-8"))
-        for node in ast.walk(tree):
-            if not isinstance(node, ast.ClassDef):
-                continue
-            for deco in node.decorator_list:
-                if not (isinstance(deco, ast.Call) and getattr(deco.func, "id", None) == "dataclass"):
+def _frozen_dataclasses(packages: tuple[str, ...]):
+    """(path, class node, decorator keywords, the fields' annotations as one string) of every
+    ``@dataclass(frozen=True, ...)`` in the given top-level folders."""
+    for package in packages:
+        for path in sorted((ROOT / package).rglob("*.py")):
+            tree = ast.parse(path.read_text(encoding="utf-8"))
+            for node in ast.walk(tree):
+                if not isinstance(node, ast.ClassDef):
                     continue
-                kws = {k.arg: ast.unparse(k.value) for k in deco.keywords}
-                fields = " ".join(ast.unparse(s.annotation) for s in node.body if isinstance(s, ast.AnnAssign))
-                if kws.get("frozen") == "True" and kws.get("eq") != "False" and (
-                        "ndarray" in fields or "Rotation" in fields):
-                    found.append(f"{path.relative_to(ROOT)}:{node.lineno} {node.name}")
-    return found
+                for deco in node.decorator_list:
+                    if not (isinstance(deco, ast.Call) and getattr(deco.func, "id", None) == "dataclass"):
+                        continue
+                    kws = {k.arg: ast.unparse(k.value) for k in deco.keywords}
+                    if kws.get("frozen") == "True":
+                        yield path, node, kws, " ".join(ast.unparse(s.annotation) for s in node.body
+                                                        if isinstance(s, ast.AnnAssign))
+
+
+def _array_dataclasses_with_generated_eq() -> list[str]:
+    return [f"{path.relative_to(ROOT)}:{node.lineno} {node.name}"
+            for path, node, kws, fields in _frozen_dataclasses(("engine", "console", "devices"))
+            if kws.get("eq") != "False" and ("ndarray" in fields or "Rotation" in fields)]
 
 
 def test_array_holding_frozen_dataclasses_use_identity_equality():
@@ -56,21 +60,9 @@ def test_a_pose_meets_another_in_equality_without_raising():
 
 def _array_field_dataclasses() -> list[tuple[str, str]]:
     """(module, class) of every frozen dataclass in engine/ with an array field (its own)."""
-    found = []
-    for path in sorted((ROOT / "engine").rglob("*.py")):
-        tree = ast.parse(path.read_text(encoding="utf-8"))
-        module = "domepilot." + ".".join(path.relative_to(ROOT).with_suffix("").parts)
-        for node in ast.walk(tree):
-            if not isinstance(node, ast.ClassDef):
-                continue
-            for deco in node.decorator_list:
-                if not (isinstance(deco, ast.Call) and getattr(deco.func, "id", None) == "dataclass"):
-                    continue
-                kws = {k.arg: ast.unparse(k.value) for k in deco.keywords}
-                fields = " ".join(ast.unparse(s.annotation) for s in node.body if isinstance(s, ast.AnnAssign))
-                if kws.get("frozen") == "True" and ("ndarray" in fields or "NDArray" in fields):
-                    found.append((module, node.name))
-    return found
+    return [("domepilot." + ".".join(path.relative_to(ROOT).with_suffix("").parts), node.name)
+            for path, node, _kws, fields in _frozen_dataclasses(("engine",))
+            if "ndarray" in fields or "NDArray" in fields]
 
 
 def _arrays(value):
