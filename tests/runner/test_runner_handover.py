@@ -220,7 +220,11 @@ def test_plan_ahead_while_the_camera_rests_is_used_at_go(show, scene, planner_ca
         assert runner.ahead.submitted == 2                 # the orbit moves: nothing planned ahead
         runner.command("go")
         tick(runner, clock, 1.0)
-        assert plan_sources(runner) == ["ahead", "ahead", "go"]
+        # GO in the orbit: the worker plans from the pose the orbit eases out to, while the main
+        # thread ends the ease-out; which finishes first is the threads' race (a virtual second
+        # passes in one tick), so the flight is planned ahead or at GO, and nothing else.
+        sources = plan_sources(runner)
+        assert sources[:2] == ["ahead", "ahead"] and sources[2] in ("ahead", "go") and len(sources) == 3
 
 
 def test_plan_ahead_result_is_used_only_for_its_start_pose(show, scene, planner_calls):
