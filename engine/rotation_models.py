@@ -6,7 +6,8 @@ Rotational Elements: 2015", Celest. Mech. Dyn. Astr. 130:22 (Tables 1-2). Pole r
 linear in ``T`` (Julian centuries TDB since J2000) and ``d`` (days); the Moon keeps its four
 largest periodic terms (E1-E4), which leaves an error below about 0.05 degree; Neptune's periodic
 pole term is kept; Io, Europa, Ganymede and Callisto keep their periodic terms in the Jupiter
-system's angles J1..J8 (Table 2; the values of NAIF's PCK ``pck00010.tpc``/``pck00011.tpc``:
+system's angles J1..J8 (the values of NAIF's PCK ``pck00010.tpc``, IAU 2009 report, for the
+Galilean satellites; ``pck00011.tpc`` for Titan:
 ``BODY501_POLE_RA`` ... ``BODY504_NUT_PREC_PM``, ``BODY5_NUT_PREC_ANGLES``), Titan has none. The body-fixed -> ICRF rotation is ``Rz(90 + alpha0) Rx(90 - delta0) Rz(W)``.
 """
 
@@ -129,8 +130,9 @@ ROTATION_MODELS: dict[str, LinearRotationModel] = {
     "Uranus": LinearRotationModel(257.311, 0.0, -15.175, 0.0, 203.81, -501.1600928),
     "Neptune": NeptuneRotationModel(299.36, 0.0, 43.46, 0.0, 249.978, 541.1397757),
     "Pluto": LinearRotationModel(132.993, 0.0, -6.163, 0.0, 302.695, 56.3625225),
-    # The Galilean satellites and Titan (unchanged from the 2009 to the 2015 report; the PCK
-    # OpenSpace loads, pck00011.tpc, carries the same): OpenSpace's IAU_IO ... IAU_TITAN frames.
+    # The Galilean satellites (pck00010.tpc, IAU 2009 report) and Titan (pck00011.tpc, the PCK
+    # OpenSpace loads): OpenSpace's IAU_IO ... IAU_TITAN frames. That pck00011 keeps the
+    # Galilean values unchanged is not checked here.
     "Io": _jovian(268.05, 64.50, 200.39, 203.4889538, (0, 0, 0.094, 0.024), (0, 0, 0.040, 0.011),
                   (0, 0, -0.085, -0.022)),
     "Europa": _jovian(268.08, 64.51, 36.022, 101.3747235, (0, 0, 0, 1.086, 0.060, 0.015, 0.009),
