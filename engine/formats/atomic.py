@@ -11,7 +11,7 @@ from pathlib import Path
 from domepilot.engine.formats.errors import FormatError
 
 
-def write_text_atomic(path: str | os.PathLike, text: str, *, make_folder: bool = False) -> Path:
+def write_text_atomic(path: str | os.PathLike[str], text: str, *, make_folder: bool = False) -> Path:
     """Write ``text`` (UTF-8, ``\\n`` line ends) to ``path`` through a temp file and a rename.
 
     The data and then the folder are synced, so after a crash or power cut the file holds either

@@ -20,7 +20,9 @@ from __future__ import annotations
 import csv
 import io
 import json
+from collections.abc import Callable
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -30,6 +32,9 @@ from domepilot.engine.formats.text import finite_float, read_text_file
 from domepilot.engine.formats.track import CameraTrack
 from domepilot.engine.timeutil import to_iso
 from domepilot.userfile import load_json
+
+if TYPE_CHECKING:
+    from domepilot.engine.scene import Scene
 
 COLUMNS = ("t_s", "sim_time_tdb_s", "sim_time_utc",
            "position_x_m", "position_y_m", "position_z_m",
@@ -45,7 +50,7 @@ COMMENTS = (
 )
 
 
-def _iso_cache():
+def _iso_cache() -> Callable[[float], str]:
     cache: dict[float, str] = {}
 
     def iso(t: float) -> str:
@@ -55,7 +60,7 @@ def _iso_cache():
     return iso
 
 
-def format_csv(track: CameraTrack, scene) -> str:
+def format_csv(track: CameraTrack, scene: Scene) -> str:
     """The CSV text for ``track``."""
     off = track.anchor_offsets(scene)
     fwd, up = track.forward, track.up
@@ -72,7 +77,7 @@ def format_csv(track: CameraTrack, scene) -> str:
     return buf.getvalue()
 
 
-def format_json(track: CameraTrack, scene) -> str:
+def format_json(track: CameraTrack, scene: Scene) -> str:
     """The JSON text for ``track``."""
     off = track.anchor_offsets(scene)
     fwd, up = track.forward, track.up
@@ -86,7 +91,7 @@ def format_json(track: CameraTrack, scene) -> str:
     return json.dumps(doc, indent=1) + "\n"
 
 
-def write_track(track: CameraTrack, path: str | Path, scene) -> Path:
+def write_track(track: CameraTrack, path: str | Path, scene: Scene) -> Path:
     """Write ``track`` as CSV, or JSON when ``path`` ends in ``.json``, atomically."""
     p = Path(path)
     text = format_json(track, scene) if p.suffix.lower() == ".json" else format_csv(track, scene)

@@ -35,6 +35,7 @@ import re
 from datetime import UTC, datetime
 from functools import lru_cache
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -45,6 +46,9 @@ from domepilot.engine.formats.errors import FormatError
 from domepilot.engine.formats.text import read_text_file
 from domepilot.engine.formats.track import CameraTrack, anchor_positions
 from domepilot.engine.timeutil import parse_time, to_iso
+
+if TYPE_CHECKING:
+    from domepilot.engine.scene import Scene
 
 M_TO_U = 1e-9          # Gaia Sky Constants.M_TO_U: metres -> internal units
 U_TO_M = 1.0 / M_TO_U
@@ -73,7 +77,7 @@ def _num(x: float) -> str:
     return repr(float(x))
 
 
-def format_camera_path(track: CameraTrack, scene, fps: float | None = None) -> str:
+def format_camera_path(track: CameraTrack, scene: Scene, fps: float | None = None) -> str:
     """The ``.gsc`` text for ``track``; ``fps`` defaults to the track's mean frame rate."""
     n = len(track)
     if n == 0:
@@ -93,7 +97,7 @@ def format_camera_path(track: CameraTrack, scene, fps: float | None = None) -> s
     return "\n".join(lines) + "\n"
 
 
-def write_camera_path(track: CameraTrack, path: str | Path, scene, fps: float | None = None) -> Path:
+def write_camera_path(track: CameraTrack, path: str | Path, scene: Scene, fps: float | None = None) -> Path:
     """Write ``track`` as a Gaia Sky ``.gsc`` camera path, atomically."""
     return write_text_atomic(path, format_camera_path(track, scene, fps))
 
@@ -166,7 +170,7 @@ def _is_float(t: str) -> bool:
         return False
 
 
-def read_camera_path(path: str | Path, scene, fps: float | None = None) -> CameraTrack:
+def read_camera_path(path: str | Path, scene: Scene, fps: float | None = None) -> CameraTrack:
     """Read a ``.gsc`` file into a world-frame track (anchor: the Sun; ``t_s`` = frame / fps).
 
     ``fps`` is used when the file has no ``#fps`` line (default then: 30).
@@ -175,7 +179,7 @@ def read_camera_path(path: str | Path, scene, fps: float | None = None) -> Camer
     return track_from_camera_path(text, scene, str(p), fps)
 
 
-def track_from_camera_path(text: str, scene, source: str = "camera path", fps: float | None = None) -> CameraTrack:
+def track_from_camera_path(text: str, scene: Scene, source: str = "camera path", fps: float | None = None) -> CameraTrack:
     """A world-frame track from ``.gsc`` text (see :func:`read_camera_path`)."""
     file_fps, t_tdb, state = parse_camera_path(text, source)
     rate = file_fps or fps or 30.0

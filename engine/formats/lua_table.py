@@ -221,7 +221,7 @@ class _Parser:
             else:
                 raise self.error(f"invalid escape sequence '\\{e}'", esc_at)
 
-    def table(self) -> dict | list:
+    def table(self) -> dict[Any, Any] | list[Any]:
         open_at = self.pos
         self.depth += 1
         if self.depth > MAX_NESTING_DEPTH:
@@ -231,7 +231,7 @@ class _Parser:
         finally:
             self.depth -= 1
 
-    def _table(self, open_at: int) -> dict | list:
+    def _table(self, open_at: int) -> dict[Any, Any] | list[Any]:
         self.expect("{", "to open a table")
         named: dict[Any, Any] = {}
         positional: list[Any] = []
@@ -282,7 +282,7 @@ class _Parser:
         finally:
             self.pos = saved
 
-    def _store(self, table: dict, key: Any, value: Any, at: int) -> None:
+    def _store(self, table: dict[Any, Any], key: Any, value: Any, at: int) -> None:
         if key in table:
             raise self.error(f"duplicate table key {key!r}", at)
         table[key] = value

@@ -15,16 +15,22 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
+import numpy.typing as npt
 from scipy.spatial.transform import Rotation
 
 from domepilot.engine.camera import Pose, forward_of, quat_wxyz, rotation_from_wxyz, up_of
 from domepilot.engine.formats.errors import FormatError
 from domepilot.engine.frozen import freeze_arrays
 
+if TYPE_CHECKING:  # only the types: the path engine and the scene import this package
+    from domepilot.engine.path.path import Path
+    from domepilot.engine.scene import Scene
 
-def _array(value, shape_tail: tuple[int, ...], name: str) -> np.ndarray:
+
+def _array(value: npt.ArrayLike, shape_tail: tuple[int, ...], name: str) -> np.ndarray:
     a = np.asarray(value, dtype=float)
     if a.ndim != 1 + len(shape_tail) or a.shape[1:] != shape_tail:
         raise FormatError(f"camera track: {name} must have shape (n{''.join(f', {k}' for k in shape_tail)}), "
@@ -78,7 +84,7 @@ class CameraTrack:
     # -- construction -----------------------------------------------------------------------
 
     @classmethod
-    def from_path(cls, path, fps: float = 30.0) -> CameraTrack:
+    def from_path(cls, path: Path, fps: float = 30.0) -> CameraTrack:
         """Sample a planned :class:`engine.path.Path` every ``1/fps`` s, plus its last instant.
 
         The plan is static in simulation time (every node where it is at the scene time), so
@@ -96,12 +102,13 @@ class CameraTrack:
                    s.position, s.rotation, tuple(s.anchor), s.offset_m)
 
     @classmethod
-    def from_poses(cls, t_s: Sequence[float], t_tdb_s, poses: Sequence[Pose], scene=None) -> CameraTrack:
+    def from_poses(cls, t_s: Sequence[float], t_tdb_s: npt.ArrayLike, poses: Sequence[Pose],
+                   scene: Scene | None = None) -> CameraTrack:
         """A track from recorded poses (e.g. a played show's frames).
 
         Poses without an anchor get the scene's nearest body when ``scene`` is given.
         """
-        anchors = []
+        anchors: list[str] = []
         for i, p in enumerate(poses):
             if p.anchor:
                 anchors.append(p.anchor)
@@ -112,9 +119,11 @@ class CameraTrack:
         pos = np.array([p.position for p in poses], dtype=float).reshape(-1, 3)
         q = np.array([quat_wxyz(p.rotation) for p in poses], dtype=float).reshape(-1, 4)
         offsets = None
-        if poses and all(getattr(p, "offset_m", None) is not None for p in poses):
-            offsets = np.vstack([np.asarray(p.offset_m, dtype=np.float64) for p in poses])  # type: ignore[attr-defined]
-        return cls(np.asarray(t_s, float), t_tdb_s, pos, q, tuple(anchors), offsets)
+        # Path poses (engine.path.path.PathPose) carry the precise anchor offset; plain poses do not.
+        stored = [getattr(p, "offset_m", None) for p in poses]
+        if poses and all(o is not None for o in stored):
+            offsets = np.vstack([np.asarray(o, dtype=np.float64) for o in stored])
+        return cls(np.asarray(t_s, float), np.asarray(t_tdb_s, float), pos, q, tuple(anchors), offsets)
 
     # -- views ------------------------------------------------------------------------------
 
@@ -136,7 +145,7 @@ class CameraTrack:
         """Unit up vectors (n, 3), world."""
         return np.atleast_2d(up_of(self.rotations))
 
-    def anchor_offsets(self, scene) -> np.ndarray:
+    def anchor_offsets(self, scene: Scene) -> np.ndarray:
         """Camera positions relative to their anchors' centres (n, 3), ICRF axes, m.
 
         Uses the stored ``offset_m`` when present, else the scene's anchor positions at each
@@ -144,14 +153,15 @@ class CameraTrack:
         """
         if self.offset_m is not None:
             return self.offset_m
-        return self.position_m - anchor_positions(scene, self.anchor, self.t_tdb_s)
+        offsets: np.ndarray = self.position_m - anchor_positions(scene, self.anchor, self.t_tdb_s)
+        return offsets
 
     def pose(self, i: int) -> Pose:
         """Sample ``i`` as a :class:`~engine.camera.Pose`."""
         return Pose(self.position_m[i].copy(), rotation_from_wxyz(self.rotation_wxyz[i]), self.anchor[i])
 
 
-def anchor_positions(scene, anchors: Sequence[str], t_tdb_s: np.ndarray) -> np.ndarray:
+def anchor_positions(scene: Scene, anchors: Sequence[str], t_tdb_s: np.ndarray) -> np.ndarray:
     """World positions (n, 3) of ``anchors[i]`` at ``t_tdb_s[i]`` (one ephemeris call per node)."""
     t = np.asarray(t_tdb_s, dtype=float)
     out = np.empty((len(anchors), 3))
@@ -168,7 +178,7 @@ def anchor_positions(scene, anchors: Sequence[str], t_tdb_s: np.ndarray) -> np.n
     return out
 
 
-def nearest_anchor(scene, position_m: np.ndarray) -> str:
+def nearest_anchor(scene: Scene, position_m: np.ndarray) -> str:
     """The node whose surface is nearest ``position_m`` (for poses that carry no anchor)."""
     idx, _d = scene.relevant.nearest_surface(np.asarray(position_m, float))
     return scene.relevant.nodes[int(idx)].id
