@@ -9,11 +9,12 @@ with Renderer(settings) as renderer:
 See docs/rendering.md for the conventions. moderngl is imported only when a context is made.
 """
 
+from domepilot.engine.errors import RenderSettingsError
 from domepilot.engine.render.context import open_context
 from domepilot.engine.render.deepsky import GalaxyView
 from domepilot.engine.render.output import FrameWriter, parse_frame_range, render_sequence
 from domepilot.engine.render.renderer import Renderer
-from domepilot.engine.render.settings import RenderSettings, RenderSettingsError, output_settings
+from domepilot.engine.render.settings import RenderSettings, output_settings
 from domepilot.engine.render.view import BodyView, FrameView, MarkerView, PathDebug, SpriteView, TrailView
 
 __all__ = ["Renderer", "RenderSettings", "RenderSettingsError", "FrameView", "BodyView", "GalaxyView",

@@ -15,6 +15,10 @@ import struct
 import sys
 import threading
 import zlib
+from typing import BinaryIO
+
+# One frame off the pipe: path, format, height and width (px), packed RGB bytes; None at the end.
+_Frame = tuple[str, str, int, int, bytes] | None
 
 # PNG written directly: filter type 0 on every row and zlib level 1. Domemasters are mostly black,
 # so this is about as small as Pillow's adaptive filters at level 6 and twice as fast as Pillow
@@ -76,7 +80,7 @@ def encode(path: str, fmt: str, height: int, width: int, data: bytes) -> None:
         raise
 
 
-def _reader(stream, frames: queue.Queue) -> None:
+def _reader(stream: BinaryIO, frames: queue.Queue[_Frame]) -> None:
     while True:
         header = stream.readline()
         if not header:
@@ -88,7 +92,7 @@ def _reader(stream, frames: queue.Queue) -> None:
 
 
 def main() -> int:
-    frames: queue.Queue = queue.Queue(maxsize=2)
+    frames: queue.Queue[_Frame] = queue.Queue(maxsize=2)
     threading.Thread(target=_reader, args=(sys.stdin.buffer, frames), daemon=True).start()
     out = sys.stdout
     while True:

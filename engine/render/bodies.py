@@ -11,7 +11,7 @@ above a planet keeps its precision), and ``log2(distance)``. A body seen larger 
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from typing import Any
 
 import numpy as np
@@ -38,7 +38,10 @@ def body_instances(bodies: Sequence[BodyView], camera_m: np.ndarray, sun_m: np.n
     (up to MIN_DOT_MAX_DISTANCE_M away).
     Bodies that enclose the camera are skipped.
     """
-    small, large, rings, textured = [], [], [], []
+    small: list[np.ndarray] = []
+    large: list[np.ndarray] = []
+    rings: list[np.ndarray] = []
+    textured: list[tuple[str, np.ndarray, bool]] = []
     for b in bodies:
         c = np.asarray(b.position_m, dtype=float) - camera_m
         dist = float(np.linalg.norm(c))
@@ -65,7 +68,7 @@ def body_instances(bodies: Sequence[BodyView], camera_m: np.ndarray, sun_m: np.n
                                          [b.rings_m[0] / dist, b.rings_m[1] / dist, k_true,
                                           math.log2(dist)], sun_dir, np.asarray(b.color_rgb, float)]))
 
-    def pack(rows: list, width: int) -> np.ndarray:
+    def pack(rows: list[np.ndarray], width: int) -> np.ndarray:
         return np.array(rows, dtype=np.float32).reshape(-1, width)
 
     return pack(small, _BODY_FLOATS), pack(large, _BODY_FLOATS), pack(rings, _RING_FLOATS), textured
@@ -117,8 +120,9 @@ class BodyLayer:
         self.textured = [(body_id, self._vao(f"map:{body_id}", self.prog, row, "3f 3f 3f 3f 1f 3f 3f 3f", names), full)
                          for body_id, row, full in rows]
 
-    def draw_bodies(self, bind_maps=None) -> None:
-        """Draw the bodies; ``bind_maps(body_id)`` binds a mapped body's textures and uniforms."""
+    def draw_bodies(self, bind_maps: Callable[[Any, str], None] | None = None) -> None:
+        """Draw the bodies; ``bind_maps(program, body_id)`` binds a mapped body's textures and
+        uniforms (``program``: the moderngl program the body is drawn with)."""
         import moderngl
 
         if bind_maps is not None:

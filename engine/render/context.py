@@ -50,7 +50,8 @@ class _LoaderContext:
         self.name = name
 
     def load_opengl_function(self, name: str) -> int:
-        return self._raw.load_opengl_function(name)
+        address: int = self._raw.load_opengl_function(name)
+        return address
 
     def __enter__(self) -> Any:
         return self._raw.__enter__()
@@ -98,7 +99,8 @@ class _OSMesaContext:
             raise OSError("OSMesaMakeCurrent failed")
 
     def load_opengl_function(self, name: str) -> int:
-        return self._lib.OSMesaGetProcAddress(name.encode()) or 0
+        address: int | None = self._lib.OSMesaGetProcAddress(name.encode())   # c_void_p: None for NULL
+        return address or 0
 
     def __enter__(self) -> None:
         self._make_current()
@@ -194,7 +196,7 @@ def _foreign_proc_address(name: str) -> int:
             continue
         fn.restype = ctypes.c_void_p
         fn.argtypes = [ctypes.c_char_p]
-        address = fn(name.encode())
+        address: int | None = fn(name.encode())   # c_void_p: None for NULL
         if address:
             return address
     return 0

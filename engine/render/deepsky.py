@@ -113,8 +113,9 @@ def galaxy_for_node(node: Any, position_m: np.ndarray) -> GalaxyView:
     inc, pa = ORIENTATION_DEG.get(node.id, DEFAULT_ORIENTATION_DEG)
     p = np.asarray(position_m, float)
     normal, major = disc_orientation(p, inc, pa)
+    r, g, b = node.color_rgb
     return GalaxyView(node.id, p, float(node.radius_m), normal, major,
-                      tuple(float(c) for c in node.color_rgb), thickness=0.02, bulge=0.06)
+                      (float(r), float(g), float(b)), thickness=0.02, bulge=0.06)
 
 
 def galaxy_rows(galaxies: Sequence[GalaxyView], camera_m: np.ndarray, sun_m: np.ndarray,
@@ -124,7 +125,8 @@ def galaxy_rows(galaxies: Sequence[GalaxyView], camera_m: np.ndarray, sun_m: np.
     Row: centre direction (3), normal (3), axis (3), ``k = R / d``, ``1 - k^2``, log2 d, inside
     flag (4 with the shape), thickness, bulge, intensity (3), colour (3).
     """
-    small, large = [], []
+    small: list[np.ndarray] = []
+    large: list[np.ndarray] = []
     cam = np.asarray(camera_m, float)
     fade = catalogue_weight(float(np.linalg.norm(np.asarray(sun_m, float) - cam)))
     for g in galaxies:
@@ -147,7 +149,7 @@ def galaxy_rows(galaxies: Sequence[GalaxyView], camera_m: np.ndarray, sun_m: np.
         big = inside > 0.5 or math.degrees(math.asin(min(k_draw, 1.0))) > FULLSCREEN_DEG
         (large if big else small).append(row)
 
-    def pack(rows: list) -> np.ndarray:
+    def pack(rows: list[np.ndarray]) -> np.ndarray:
         return np.array(rows, dtype=np.float32).reshape(-1, _ROW_FLOATS)
 
     return pack(small), pack(large)

@@ -86,7 +86,7 @@ def sprite_rows(sprites: Sequence[SpriteView], bodies: Iterable[BodyView], camer
         glow.append(np.concatenate([d[0], [math.tan(r), intensity, 0.0, l2[0]],
                                     b.color_rgb, [1.0, 0.0]]))
 
-    def pack(rows: list) -> np.ndarray:
+    def pack(rows: list[np.ndarray]) -> np.ndarray:
         return np.array(rows, dtype=np.float32).reshape(-1, 12)
 
     return pack(far), pack(glow)
@@ -131,8 +131,8 @@ class _VertexLayer:
     def __init__(self, ctx: Any, vertex_shader: str, fragment_shader: str) -> None:
         self.ctx = ctx
         self.prog = program(ctx, vertex_shader, fragment_shader)
-        self.buf = None
-        self.vao = None
+        self.buf: Any = None            # moderngl Buffer and VertexArray, made on the first upload
+        self.vao: Any = None
         self.count = 0
 
     def upload(self, rows: np.ndarray) -> None:

@@ -16,14 +16,14 @@ import subprocess
 import sys
 import threading
 from collections.abc import Callable, Iterable
+from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import IO, Any
 
 import numpy as np
 
-from domepilot.engine.errors import RenderError
+from domepilot.engine.errors import RenderError, RenderSettingsError
 from domepilot.engine.optional import import_optional
-from domepilot.engine.render.settings import RenderSettingsError
 
 FORMATS = ("png", "jpg", "tga", "mp4")
 
@@ -64,21 +64,25 @@ class _Worker:
                                          stdin=subprocess.PIPE, stdout=subprocess.PIPE)
         except OSError as exc:
             raise RenderError(f"cannot start a frame encoder process: {exc}") from exc
+        stdin, stdout = self.proc.stdin, self.proc.stdout
+        assert stdin is not None and stdout is not None      # opened with PIPE
+        self._stdin: IO[bytes] = stdin
+        self._stdout: IO[bytes] = stdout
         self.in_flight = 0
 
     def send(self, path: str, fmt: str, img: np.ndarray) -> None:
         h, w = img.shape[:2]
-        data = memoryview(np.ascontiguousarray(img)).cast("B")
+        data = np.ascontiguousarray(img).data.cast("B")
         try:
-            self.proc.stdin.write(f"{path}\t{fmt}\t{h}\t{w}\t{data.nbytes}\n".encode())
-            self.proc.stdin.write(data)
-            self.proc.stdin.flush()
+            self._stdin.write(f"{path}\t{fmt}\t{h}\t{w}\t{data.nbytes}\n".encode())
+            self._stdin.write(data)
+            self._stdin.flush()
         except OSError as exc:
             raise RenderError(f"frame encoder stopped while writing {path}: {exc}") from exc
         self.in_flight += 1
 
     def wait_one(self) -> None:
-        line = self.proc.stdout.readline().decode("utf-8", "replace").strip()
+        line = self._stdout.readline().decode("utf-8", "replace").strip()
         self.in_flight -= 1
         if line != "ok":
             why = line[4:] if line.startswith("err ") else "the encoder process exited"
@@ -90,10 +94,20 @@ class _Worker:
                 self.wait_one()
         finally:
             try:
-                self.proc.stdin.close()
+                self._stdin.close()
             except OSError:
                 pass
             self.proc.wait(timeout=60)
+
+
+@dataclass(frozen=True)
+class _Video:
+    """An mp4 being written: imageio-ffmpeg's frame generator (started), the queue of frames
+    (packed RGB bytes; None ends it) and the thread that feeds the generator from the queue."""
+
+    encoder: Any
+    frames: queue.Queue[bytes | None]
+    thread: threading.Thread
 
 
 class FrameWriter:
@@ -107,7 +121,7 @@ class FrameWriter:
     context manager; ``close()`` waits until every frame is on disk.
     """
 
-    def __init__(self, out_dir: str | os.PathLike, fmt: str = "png", fps: float = 30.0,
+    def __init__(self, out_dir: str | os.PathLike[str], fmt: str = "png", fps: float = 30.0,
                  workers: int = 2, first_index: int = 0, name: str = "frames",
                  prefix: str = "frame") -> None:
         fmt = fmt.lower().lstrip(".")
@@ -126,9 +140,7 @@ class FrameWriter:
         self.written = 0
         self._workers: list[_Worker] = []
         self._turn = 0
-        self._video: Any = None
-        self._video_queue: queue.Queue | None = None
-        self._video_thread: threading.Thread | None = None
+        self._video: _Video | None = None
         self._video_error: BaseException | None = None
         self._next_video_index: int | None = None
         self._closed = False
@@ -168,23 +180,24 @@ class FrameWriter:
             h, w = img.shape[:2]
             if w % 2 or h % 2:
                 raise RenderSettingsError(f"mp4 needs even frame sizes (yuv420p), got {w}x{h}; give an even --size")
-            self._video = imageio_ffmpeg.write_frames(
+            encoder = imageio_ffmpeg.write_frames(
                 str(self._partial_path), (w, h), fps=self.fps, codec="libx264", pix_fmt_out="yuv420p", quality=8,
                 macro_block_size=2, ffmpeg_log_level="error",
                 output_params=["-preset", "veryfast"])
-            self._video.send(None)
-            self._video_queue = queue.Queue(maxsize=4)
-            self._video_thread = threading.Thread(target=self._video_loop, daemon=True)
-            self._video_thread.start()
-        self._video_queue.put(img.tobytes())
+            encoder.send(None)
+            frames: queue.Queue[bytes | None] = queue.Queue(maxsize=4)
+            self._video = _Video(encoder, frames, threading.Thread(target=self._video_loop,
+                                                                   args=(encoder, frames), daemon=True))
+            self._video.thread.start()
+        self._video.frames.put(img.tobytes())
 
-    def _video_loop(self) -> None:
+    def _video_loop(self, encoder: Any, frames: queue.Queue[bytes | None]) -> None:
         while True:
-            data = self._video_queue.get()
+            data = frames.get()
             if data is None:
                 return
             try:
-                self._video.send(data)
+                encoder.send(data)
             except BaseException as exc:  # noqa: BLE001 - reported from the main thread
                 self._video_error = exc
                 return
@@ -204,10 +217,10 @@ class FrameWriter:
             except RenderError as exc:
                 errors.append(str(exc))
         if self._video is not None:
-            self._video_queue.put(None)
-            self._video_thread.join()
+            self._video.frames.put(None)
+            self._video.thread.join()
             try:
-                self._video.close()
+                self._video.encoder.close()
             except Exception as exc:  # noqa: BLE001 - ffmpeg ending badly is an encoding failure
                 self._video_error = self._video_error or exc
             if complete and not errors and self._video_error is None:

@@ -28,6 +28,7 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
+import numpy.typing as npt
 
 # GL cube-map faces in GL order (+X, -X, +Y, -Y, +Z, -Z): major axis and the directions of the
 # face's s and t texture coordinates (OpenGL 4.5 core spec, table 8.19).
@@ -87,7 +88,8 @@ class ProjectorFrame:
             t[:, 0] = -t[:, 0]
         if self.flip_y:
             t[:, 1] = -t[:, 1]
-        return np.asarray(self.center_px) + 0.5 * self.diameter_px * t
+        out: npt.NDArray[np.float64] = np.asarray(self.center_px) + 0.5 * self.diameter_px * t
+        return out
 
     def frame_to_disc(self, xy: np.ndarray) -> np.ndarray:
         """Domemaster disc coordinates of frame pixel coordinates (the inverse of the above)."""
@@ -97,7 +99,8 @@ class ProjectorFrame:
             t[:, 0] = -t[:, 0]
         if self.flip_y:
             t[:, 1] = -t[:, 1]
-        return t @ self.turn_matrix()     # the inverse of a rotation is its transpose
+        out: npt.NDArray[np.float64] = t @ self.turn_matrix()     # the inverse of a rotation is its transpose
+        return out
 
 
 def fisheye_pixel(dirs: np.ndarray, size_px: int, fov_deg: float, tilt_deg: float = 0.0,

@@ -49,11 +49,6 @@ def _mat3(m: np.ndarray) -> tuple[float, ...]:
     return tuple(float(x) for x in np.asarray(m, dtype=float).T.ravel())
 
 
-def _fov_deg(settings: RenderSettings) -> float:
-    """The settings' field of view (deg): never None once the settings are made."""
-    return float(settings.fov_deg if settings.fov_deg is not None else 0.0)
-
-
 def set_projector_uniforms(prog: Any, settings: RenderSettings) -> None:
     """The uniforms of ``shaders/projector.glsl`` (and ``u_size``) for the settings' frame."""
 
@@ -190,7 +185,7 @@ class Renderer:
         s = self.settings
         prog = program(self.ctx, "image.vert", "final.frag", (), ("projector.glsl",), defines)
         vao = self.ctx.vertex_array(prog, [(self._final_buf, "2f", "in_corner")])
-        set_uniform(prog, "u_half_fov", math.radians(_fov_deg(s) / 2.0))
+        set_uniform(prog, "u_half_fov", math.radians(s.resolved_fov_deg / 2.0))
         set_uniform(prog, "u_dome_to_cube", _mat3(q.T @ dome_basis(s.tilt_deg)))
         set_uniform(prog, "u_cam_to_cube", _mat3(q.T))
         set_uniform(prog, "u_cube", 0)
@@ -201,7 +196,7 @@ class Renderer:
         s = self.settings
         self._cube = CubeTarget(self.ctx, face_px)
         self._cube_px = face_px
-        self._faces = needed_faces(s.projection, _fov_deg(s), s.tilt_deg, face_px)
+        self._faces = needed_faces(s.projection, s.resolved_fov_deg, s.tilt_deg, face_px)
         for face, box in self._faces:
             self._cube.faces[face].scissor = box
 
@@ -218,7 +213,7 @@ class Renderer:
             return s.face_px
         if s.cube_px is not None:
             return max(16, round(s.cube_px * self._quality / 16.0) * 16)
-        return default_face_px(s.projection, s.size_px, s.width_px, _fov_deg(s),
+        return default_face_px(s.projection, s.size_px, s.width_px, s.resolved_fov_deg,
                                s.cube_quality * self._quality)
 
     def set_quality(self, quality: float) -> None:
@@ -240,9 +235,9 @@ class Renderer:
         """Angular size of one output pixel at the image centre (rad)."""
         s = self.settings
         if s.projection == "fisheye":
-            return math.radians(s.fov_deg) / s.size_px
+            return math.radians(s.resolved_fov_deg) / s.size_px
         if s.projection == "perspective":
-            return math.radians(s.fov_deg) / s.width_px
+            return math.radians(s.resolved_fov_deg) / s.width_px
         return 2.0 * math.pi / s.width_px
 
     @property
@@ -320,7 +315,7 @@ class Renderer:
         fade = check_fade(view.fade)
         if self._cube is None:
             world_to_eye = rot.T
-            fx = 1.0 / math.tan(math.radians(s.fov_deg) / 2.0)
+            fx = 1.0 / math.tan(math.radians(s.resolved_fov_deg) / 2.0)
             # Negative y focal: rows come out top first, so the read-back needs no flip.
             self._draw_scene(self._out_fbo, world_to_eye, (fx, -fx * width / height), 1.0)
             if fade > 0.0:
@@ -345,7 +340,9 @@ class Renderer:
         ring_map = self._maps.maps(ringed[0].id).rings if ringed else None
         self._ring_tex = self._maps.texture(ring_map, "RGBA")
         if self._ring_tex is not None:
-            set_uniform(self._bodies.ring_prog, "u_ring_tex_span", ring_texture_span(ring_map, *ringed[0].rings_m))
+            rings_m = ringed[0].rings_m
+            assert ring_map is not None and rings_m is not None    # a ring texture comes from a ringed body's map
+            set_uniform(self._bodies.ring_prog, "u_ring_tex_span", ring_texture_span(ring_map, *rings_m))
         far, glow = sprite_rows(view.sprites, view.bodies, cam, pix)
         self._sprites.upload("far", far)
         self._sprites.upload("glow", glow)

@@ -71,7 +71,7 @@ class RenderSettings:
                 raise RenderSettingsError(f"{where}: {key} must be an integer 8..16384, got {value!r}")
         if self.fov_deg is None:
             object.__setattr__(self, "fov_deg", _DEFAULT_FOV_DEG[self.projection])
-        fov = float(self.fov_deg)
+        fov = float(self.resolved_fov_deg)
         limits = {"fisheye": (1.0, 250.0), "perspective": (1.0, 170.0),
                   "equirectangular": (360.0, 360.0)}[self.projection]
         if not (math.isfinite(fov) and limits[0] <= fov <= limits[1]):
@@ -104,6 +104,13 @@ class RenderSettings:
                                       f"got {self.rotation_deg!r}")
 
     @property
+    def resolved_fov_deg(self) -> float:
+        """``fov_deg`` typed as a number: a None given is the projection's default from
+        ``__post_init__`` on."""
+        assert self.fov_deg is not None     # set in __post_init__
+        return self.fov_deg
+
+    @property
     def output_size(self) -> tuple[int, int]:
         """(width, height) of the output image in pixels."""
         if self.projection == "fisheye":
@@ -130,7 +137,7 @@ class RenderSettings:
         """Cube face resolution used by the fisheye and equirectangular projections."""
         if self.cube_px is not None:
             return self.cube_px
-        return default_face_px(self.projection, self.size_px, self.width_px, self.fov_deg,
+        return default_face_px(self.projection, self.size_px, self.width_px, self.resolved_fov_deg,
                                self.cube_quality)
 
     @property

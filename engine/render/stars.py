@@ -27,6 +27,7 @@ from functools import cache
 from pathlib import Path
 
 import numpy as np
+import numpy.typing as npt
 
 from domepilot.engine.frozen import freeze_arrays
 
@@ -143,10 +144,13 @@ def sun_star_weight(camera_from_sun_m: float) -> float:
     return _smoothstep(math.log(SUN_STAR_FROM_M), math.log(SUN_STAR_FULL_M), math.log(camera_from_sun_m))
 
 
-def apparent_mag(abs_or_cat_mag: np.ndarray, ref_distance_m: np.ndarray, distance_m: np.ndarray) -> np.ndarray:
-    """Inverse square: a magnitude known at ``ref_distance_m`` seen from ``distance_m``."""
-    return np.asarray(abs_or_cat_mag, float) + 5.0 * np.log10(np.asarray(distance_m, float)
-                                                            / np.asarray(ref_distance_m, float))
+def apparent_mag(abs_or_cat_mag: npt.ArrayLike, ref_distance_m: npt.ArrayLike,
+                 distance_m: npt.ArrayLike) -> npt.NDArray[np.float64]:
+    """Inverse square: a magnitude known at ``ref_distance_m`` seen from ``distance_m`` (numbers or
+    arrays that broadcast)."""
+    mag: npt.NDArray[np.float64] = np.asarray(abs_or_cat_mag, float) + 5.0 * np.log10(
+        np.asarray(distance_m, float) / np.asarray(ref_distance_m, float))
+    return mag
 
 
 def bv_to_rgb(bv: np.ndarray) -> np.ndarray:
@@ -167,7 +171,8 @@ def bv_to_rgb(bv: np.ndarray) -> np.ndarray:
     rgb = np.clip(np.stack([r, g, b], axis=1), 0.0, 255.0) / 255.0
     # Desaturate: the eye sees star colours faintly.
     rgb = 0.55 * rgb + 0.45 * rgb.mean(axis=1, keepdims=True)
-    return rgb / rgb.max(axis=1, keepdims=True)
+    out: npt.NDArray[np.float64] = rgb / rgb.max(axis=1, keepdims=True)
+    return out
 
 
 def point_rows(directions: np.ndarray, mag: np.ndarray, bv: np.ndarray, mag_limit: float,

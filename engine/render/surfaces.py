@@ -24,6 +24,7 @@ import logging
 from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -97,7 +98,8 @@ def load_image(path: Path, mode: str) -> np.ndarray | None:
     from PIL import Image
 
     try:
-        with Image.open(path) as im:
+        with Image.open(path) as opened:
+            im: Image.Image = opened        # the conversions below make plain images
             if mode == "L" and im.mode in ("RGBA", "LA"):
                 im = im.getchannel("A")
             elif mode == "RGBA" and im.mode not in ("RGBA", "LA") and "transparency" not in im.info:
@@ -134,19 +136,19 @@ def map_uv(lat_deg: float, lon_deg: float) -> tuple[float, float]:
 class MapTextures:
     """GL textures of the maps, made on first use and kept per path."""
 
-    def __init__(self, ctx, maps_dir: str | None) -> None:
-        self.ctx = ctx
+    def __init__(self, ctx: Any, maps_dir: str | None) -> None:
+        self.ctx = ctx                                          # a moderngl context
         self.dirs = search_dirs(maps_dir)
         self._maps: dict[str, SurfaceMaps] = {}
-        self._tex: dict[tuple[Path, str], object] = {}
+        self._tex: dict[tuple[Path, str], Any] = {}             # moderngl textures, None: unreadable
 
     def maps(self, body_id: str) -> SurfaceMaps:
         if body_id not in self._maps:
             self._maps[body_id] = find_maps(body_id, self.dirs)
         return self._maps[body_id]
 
-    def texture(self, path: Path | None, mode: str):
-        """The texture of ``path`` (None when there is no map or it cannot be read)."""
+    def texture(self, path: Path | None, mode: str) -> Any:
+        """The moderngl texture of ``path`` (None when there is no map or it cannot be read)."""
         import moderngl
 
         if path is None:

@@ -126,12 +126,14 @@ def _draw_rows(frame: ProjectorFrame, fov_deg: float, tilt_deg: float, rows: np.
     layer = overlay[iy, ix].astype(np.float32)
     paint(layer[:, 3] / 255.0, (0, 0, 0))          # clear under the layer, then add it
     rgb += np.where(inside, 1.0, 0.0)[:, None] * layer[:, :3]
-    return np.clip(rgb + 0.5, 0, 255).astype(np.uint8).reshape(len(rows), -1, 3)
+    pixels: np.ndarray = np.clip(rgb + 0.5, 0, 255).astype(np.uint8).reshape(len(rows), -1, 3)
+    return pixels
 
 
 def _cover(dist_px: np.ndarray, width_px: float | np.ndarray) -> np.ndarray:
     """Coverage of a line ``width_px`` wide at a distance ``dist_px`` from its middle (box filter)."""
-    return np.clip(0.5 * width_px + 0.5 - dist_px, 0.0, 1.0)
+    cover: np.ndarray = np.clip(0.5 * width_px + 0.5 - dist_px, 0.0, 1.0)
+    return cover
 
 
 def _overlay(frame: ProjectorFrame, fov_deg: float, tilt_deg: float, title: str) -> np.ndarray:
@@ -143,7 +145,8 @@ def _overlay(frame: ProjectorFrame, fov_deg: float, tilt_deg: float, title: str)
     draw = ImageDraw.Draw(img)
 
     def box(b: tuple[float, float, float, float]) -> tuple[int, int, int, int]:
-        return tuple(int(round((v + 1.0) * 0.5 * n)) for v in b)  # type: ignore[return-value]
+        x0, y0, x1, y1 = (int(round((v + 1.0) * 0.5 * n)) for v in b)
+        return x0, y0, x1, y1
 
     x0, y0, x1, y1 = box(COLOUR_BOX)
     for i, colour in enumerate(COLOUR_BARS):

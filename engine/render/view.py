@@ -156,7 +156,7 @@ class FrameView:
         galaxies: list[GalaxyView] = []
         for node in nodes:
             p = np.asarray(positions[node.id], dtype=float)
-            color = tuple(float(c) for c in node.color_rgb)
+            color = _rgb(node.color_rgb)
             if node.kind in ("planet", "dwarf_planet", "moon", "asteroid", "star"):
                 rot = scene.body_rotation(node.id, t) if scene.has_rotation(node.id) else None
                 bodies.append(BodyView(
@@ -198,9 +198,15 @@ def surface_for(node: Any) -> str:
     return "rocky"
 
 
+def _rgb(color: Sequence[float]) -> tuple[float, float, float]:
+    """An (r, g, b) colour (0..1) as three floats."""
+    r, g, b = color
+    return float(r), float(g), float(b)
+
+
 def _trail_color(color: tuple[float, float, float]) -> tuple[float, float, float]:
     c = np.asarray(color) * 0.6 + 0.25
-    return tuple(float(x) for x in np.clip(c, 0.0, 1.0))
+    return _rgb(np.clip(c, 0.0, 1.0).tolist())
 
 
 def orbit_trail(scene: Any, node: Any, t_tdb_s: float, positions: dict[str, np.ndarray],
@@ -226,19 +232,21 @@ def orbit_trail(scene: Any, node: Any, t_tdb_s: float, positions: dict[str, np.n
     rel = _relative_orbit(scene, node.id, center, round(t_tdb_s / step), step, period_s, samples)
     if rel is None:
         return None
-    out = rel + positions[center]
+    out: np.ndarray = rel + positions[center]
     out[-1] = positions[node.id]
     return out
 
 
-_ORBIT_CACHE: weakref.WeakKeyDictionary[Any, dict] = weakref.WeakKeyDictionary()
+# Per scene: (node id, centre id, tick, step s, samples) -> relative orbit (None: out of range).
+_OrbitKey = tuple[str, str, int, float, int]
+_ORBIT_CACHE: weakref.WeakKeyDictionary[Any, dict[_OrbitKey, np.ndarray | None]] = weakref.WeakKeyDictionary()
 
 
 def _relative_orbit(scene: Any, node_id: str, center: str, tick: int, step: float,
                     period_s: float, samples: int) -> np.ndarray | None:
     """Positions of ``node_id`` relative to ``center`` over 0.9 periods ending at ``tick * step``."""
     per_scene = _ORBIT_CACHE.setdefault(scene, {})
-    key = (node_id, center, tick, step, samples)
+    key: _OrbitKey = (node_id, center, tick, step, samples)
     if key not in per_scene:
         if len(per_scene) > 512:
             per_scene.clear()
