@@ -6,6 +6,14 @@ Sources:
 - Moons: JPL Solar System Dynamics "Planetary Satellite Mean Elements" (epoch 2000-01-01.5 TDB,
   elements w.r.t. the local Laplace plane, applied here to the planet's IAU equator; no
   precession). Positions are good to a fraction of each orbit's radius, not to ephemeris accuracy.
+- Io, Europa, Ganymede, Callisto: circular orbits in Jupiter's IAU equator at the mean longitudes
+  of Lieske's E5 theory as Meeus gives them (Astronomical Algorithms, 2nd ed., ch. 44): the
+  "mean anomaly" column holds the mean longitude at J2000 TDB, reckoned from the ascending node
+  of Jupiter's equator on the ICRF equator (``python tests/reference/make_meeus_galilean_reference.py
+  --catalog`` prints it); periods are the sidereal ones of NASA's Jovian satellite fact sheet.
+  They keep the Laplace resonance (l_Io - 3 l_Europa + 2 l_Ganymede = 180 deg) and lie within
+  the periodic terms left out (Io 0.5, Europa 1.1, Ganymede 0.3, Callisto 0.9 deg in longitude)
+  of Meeus's positions over 1990-2040 (tests/foundation/test_galilean_moons.py).
 - ISS: a two-line element set shipped in engine/data/iss.tle, propagated with SGP4.
 - Surface sites: published landing coordinates (planetocentric, east longitude).
 - JWST: Sun-Earth L2 with an approximate halo; Voyager 1: straight-line escape fitted to NASA's
@@ -60,10 +68,11 @@ def _planet(id_: str, naif_bary: int, naif_body: int | None, radius_km: float, t
 _MOONS = (
     ("Phobos", "Mars", 9376.0, 0.0151, 1.075, 207.784, 150.057, 91.059, 0.3189, 13.0, (0.45, 0.4, 0.35)),
     ("Deimos", "Mars", 23458.0, 0.0002, 1.788, 24.525, 260.729, 325.329, 1.2624, 7.8, (0.55, 0.5, 0.45)),
-    ("Io", "Jupiter", 421800.0, 0.0041, 0.036, 43.977, 49.1, 330.9, 1.762732, 1821.49, (0.9, 0.8, 0.4)),
-    ("Europa", "Jupiter", 671100.0, 0.0094, 0.466, 219.106, 45.0, 345.4, 3.525463, 1560.8, (0.85, 0.8, 0.7)),
-    ("Ganymede", "Jupiter", 1070400.0, 0.0013, 0.177, 63.552, 198.3, 324.8, 7.155588, 2631.2, (0.6, 0.55, 0.5)),
-    ("Callisto", "Jupiter", 1882700.0, 0.0074, 0.192, 298.848, 43.8, 87.4, 16.690440, 2410.3, (0.4, 0.37, 0.33)),
+    # The Galilean moons: circular, in Jupiter's equator, at Lieske's mean longitudes (below).
+    ("Io", "Jupiter", 421800.0, 0.0, 0.0, 0.0, 0.0, 19.9063, 1.769138, 1821.49, (0.9, 0.8, 0.4)),
+    ("Europa", "Jupiter", 671100.0, 0.0, 0.0, 0.0, 0.0, 214.5135, 3.551181, 1560.8, (0.85, 0.8, 0.7)),
+    ("Ganymede", "Jupiter", 1070400.0, 0.0, 0.0, 0.0, 0.0, 221.8171, 7.154553, 2631.2, (0.6, 0.55, 0.5)),
+    ("Callisto", "Jupiter", 1882700.0, 0.0, 0.0, 0.0, 0.0, 80.9086, 16.689017, 2410.3, (0.4, 0.37, 0.33)),
     ("Enceladus", "Saturn", 238400.0, 0.0047, 0.009, 169.5, 211.9, 281.0, 1.370218, 252.1, (0.95, 0.95, 0.97)),
     ("Rhea", "Saturn", 527100.0, 0.0010, 0.333, 311.531, 256.6, 31.5, 4.518212, 763.5, (0.8, 0.78, 0.75)),
     ("Titan", "Saturn", 1221900.0, 0.0288, 0.306, 28.060, 180.532, 163.310, 15.945421, 2574.73, (0.85, 0.65, 0.3)),
