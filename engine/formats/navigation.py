@@ -12,7 +12,7 @@ import json
 import os
 import re
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from domepilot import limits as _limits
 from domepilot.engine.errors import EngineError
@@ -25,6 +25,9 @@ from domepilot.engine.navstate import MAX_DISTANCE_M, NavigationState
 from domepilot.limits import MAX_NESTING_DEPTH
 from domepilot.userfile import check_tree, json_int
 from domepilot.values import is_real
+
+if TYPE_CHECKING:
+    from domepilot.engine.scene import Scene
 
 _MAX_PATH_CHARS = 4096
 _JSON_KEY = re.compile(r'\s*\{\s*"')
@@ -50,7 +53,7 @@ def check_extent(state: NavigationState, where: str) -> NavigationState:
     return state
 
 
-def check_nodes(state: NavigationState, scene, where: str) -> None:
+def check_nodes(state: NavigationState, scene: Scene, where: str) -> None:
     """NodeNotFoundError naming ``where`` and the key when the state's anchor, aim or reference
     frame is not a node of ``scene`` (``"Root"`` is the world frame)."""
 
@@ -61,7 +64,7 @@ def check_nodes(state: NavigationState, scene, where: str) -> None:
         scene.node(state.reference_frame, f"{where}: key 'ReferenceFrame'")
 
 
-def _load(path_or_text: str | os.PathLike) -> tuple[str, str, bool]:
+def _load(path_or_text: str | os.PathLike[str]) -> tuple[str, str, bool]:
     """(text, source name, is_profile_file)."""
     if isinstance(path_or_text, os.PathLike):
         p = Path(path_or_text)
@@ -85,7 +88,7 @@ def _bounded(data: Any, source: str) -> Any:
     return check_tree(data, source, lambda f, m: FormatError(f"{f}: {m}"))
 
 
-def _parse(path_or_text) -> tuple[Any, str]:
+def _parse(path_or_text: str | os.PathLike[str]) -> tuple[Any, str]:
     text, source, profile_file = _load(path_or_text)
     stripped = text.lstrip()
     if profile_file or stripped.startswith("{"):
@@ -111,7 +114,7 @@ def _parse(path_or_text) -> tuple[Any, str]:
     return _bounded(parse_lua_table(text, source), source), source
 
 
-def read_camera_start(path_or_text: str | os.PathLike, scene=None) -> NavigationState | str:
+def read_camera_start(path_or_text: str | os.PathLike[str], scene: Scene | None = None) -> NavigationState | str:
     """A navigation state, or a node id for a profile whose camera is ``goToNode``."""
     data, source = _parse(path_or_text)
     if isinstance(data, ProfileCamera):
@@ -144,7 +147,7 @@ def read_camera_start(path_or_text: str | os.PathLike, scene=None) -> Navigation
     return state
 
 
-def read_navigation_state(path_or_text: str | os.PathLike, scene=None) -> NavigationState:
+def read_navigation_state(path_or_text: str | os.PathLike[str], scene: Scene | None = None) -> NavigationState:
     """Read a ``.navstate`` JSON file, Lua-table text (or file), or an OpenSpace ``.profile``.
 
     ``path_or_text``: a file path, or the text itself (anything starting with ``{`` or

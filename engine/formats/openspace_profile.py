@@ -25,7 +25,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -35,19 +35,23 @@ from domepilot.engine.navstate import NavigationState
 from domepilot.userfile import load_json
 from domepilot.values import is_real
 
+if TYPE_CHECKING:
+    from domepilot.engine.scene import Scene
+
 CAMERA_TYPES = ("setNavigationState", "goToGeo", "goToNode")
 
 
 @dataclass(frozen=True)
 class ProfileCamera:
-    """A profile's camera entry: ``kind`` (one of :data:`CAMERA_TYPES`) and its fields."""
+    """A profile's camera entry: ``kind`` (one of :data:`CAMERA_TYPES`) and its fields (the
+    camera object as the profile has it, values not yet checked)."""
 
     kind: str
     anchor: str
-    fields: dict
+    fields: dict[str, Any]
     source: str
 
-    def navigation_state(self, scene=None) -> NavigationState:
+    def navigation_state(self, scene: Scene | None = None) -> NavigationState:
         """The entry as a navigation state; ``goToGeo`` needs ``scene`` for the body's radius."""
         where = f"{self.source}: camera"
         if self.kind == "setNavigationState":
@@ -57,30 +61,31 @@ class ProfileCamera:
                 raise FormatError(f"{where}: a goToGeo camera needs the scene to know {self.anchor}'s radius")
             return geo_navigation_state(scene, self.anchor, _required(self.fields, "latitude", where),
                                         _required(self.fields, "longitude", where),
-                                        _num(self.fields, "altitude", where, None))
+                                        _num(self.fields, "altitude", where, required=False))
         raise FormatError(f"{where}: a goToNode camera names a node ({self.anchor!r}), not a navigation "
                           f"state; use the node as the start or a path target")
 
 
-def _num(fields: dict, key: str, where: str, default: Any = ...) -> float | None:
+def _num(fields: dict[str, Any], key: str, where: str, required: bool = True) -> float | None:
+    """``fields[key]`` as a float; missing (or null) is an error if ``required``, else None."""
     if key not in fields or fields[key] is None:
-        if default is ...:
+        if required:
             raise FormatError(f"{where}: missing key {key!r}")
-        return default
+        return None
     v = fields[key]
     if not is_real(v):
         raise FormatError(f"{where}.{key}: expected a number, got {v!r}")
     return float(v)
 
 
-def _required(fields: dict, key: str, where: str) -> float:
+def _required(fields: dict[str, Any], key: str, where: str) -> float:
     value = _num(fields, key, where)
     if value is None:
         raise FormatError(f"{where}: missing key {key!r}")
     return value
 
 
-def _nav_state(fields: dict, where: str) -> NavigationState:
+def _nav_state(fields: dict[str, Any], where: str) -> NavigationState:
     d: dict[str, Any] = {"Anchor": fields.get("anchor"), "Position": fields.get("position")}
     # Profiles write empty strings for "not set".
     if fields.get("aim"):
@@ -100,7 +105,7 @@ def _nav_state(fields: dict, where: str) -> NavigationState:
     return NavigationState.from_dict(d, where)
 
 
-def geo_navigation_state(scene, anchor: str, latitude_deg: float, longitude_deg: float,
+def geo_navigation_state(scene: Scene, anchor: str, latitude_deg: float, longitude_deg: float,
                          altitude_m: float | None = None) -> NavigationState:
     """A state ``altitude_m`` above (lat, lon) on ``anchor``, looking at its centre, north up."""
     node = scene.node(anchor, "goToGeo anchor")
@@ -116,7 +121,7 @@ def geo_navigation_state(scene, anchor: str, latitude_deg: float, longitude_deg:
     return NavigationState(node.id, pos, up=np.array([0.0, 0.0, 1.0]))
 
 
-def go_to_node_state(scene, anchor: str, height_m: float | None) -> NavigationState:
+def go_to_node_state(scene: Scene, anchor: str, height_m: float | None) -> NavigationState:
     """Where OpenSpace's ``goToNode`` puts the camera: the end of a path to ``anchor`` from the
     default start, ``height_m`` above its bounding sphere (default: the node's arrival height),
     the node's +Z up (``useTargetUpDirection = true``), as a navigation state in Root."""

@@ -31,10 +31,13 @@ from __future__ import annotations
 
 import math
 import struct
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
+import numpy.typing as npt
 from scipy.spatial.transform import Rotation
 
 from domepilot.engine.camera import quat_wxyz, rotation_from_wxyz
@@ -45,6 +48,9 @@ from domepilot.engine.formats.text import finite_float, read_bytes
 from domepilot.engine.formats.track import CameraTrack, anchor_positions
 from domepilot.engine.frozen import freeze_arrays
 from domepilot.engine.galactic import ICRF_TO_GALACTIC_ROTATION, from_galactic, to_galactic
+
+if TYPE_CHECKING:
+    from domepilot.engine.scene import Scene
 
 HEADER_TITLE = "OpenSpace_record/playback"
 WRITE_VERSION = "03.00"
@@ -100,7 +106,7 @@ class Recording:
 # -- frames ---------------------------------------------------------------------------------------
 
 
-def _anchor_frames(scene, anchors, t_tdb_s) -> Rotation:
+def _anchor_frames(scene: Scene, anchors: Sequence[str], t_tdb_s: npt.ArrayLike) -> Rotation:
     """Each sample's anchor frame -> ICRF world. A node without a rotation model has OpenSpace's
     world axes (Galactic): in OpenSpace a node without a Rotation takes its parent's, and the
     root's is the identity in Galactic axes."""
@@ -119,20 +125,21 @@ def _anchor_frames(scene, anchors, t_tdb_s) -> Rotation:
     return Rotation.from_quat(quats)
 
 
-def camera_scale(scene, anchors, offsets_m) -> np.ndarray:
+def camera_scale(scene: Scene, anchors: Sequence[str], offsets_m: npt.ArrayLike) -> npt.NDArray[np.float32]:
     """OpenSpace's camera scaling for each sample: 40 m / distance to the anchor's surface (m),
     rounded to a 32-bit float as OpenSpace keeps it (``Camera::scaling`` is a float)."""
     radius = np.array([float(scene.node(a).radius_m) for a in anchors])
     surface_m = np.linalg.norm(np.asarray(offsets_m, float), axis=1) - radius
     # Inside the bounding sphere (a landed camera): the surface is at most a metre away.
     surface_m = np.maximum(surface_m, 1.0)
-    return (DEPTH_OF_FOCUS_M / surface_m).astype(np.float32)
+    scale: npt.NDArray[np.float32] = (DEPTH_OF_FOCUS_M / surface_m).astype(np.float32)
+    return scale
 
 
 # -- writing -----------------------------------------------------------------------------------
 
 
-def keyframes_from_track(track: CameraTrack, scene, follow_rotation: bool = False) -> list[CameraKeyframe]:
+def keyframes_from_track(track: CameraTrack, scene: Scene, follow_rotation: bool = False) -> list[CameraKeyframe]:
     """The recording's camera entries for ``track``: anchors OpenSpace has, Galactic world axes
     (``-``) or the anchor's body frame (``F``)."""
     anchors = [openspace_anchor(scene.node(a).id) for a in track.anchor]
@@ -163,7 +170,7 @@ def _rate_text(rate: float) -> str:
     return repr(float(rate))
 
 
-def time_scripts(t_rec_s, t_sim_s) -> list[tuple[int, str]]:
+def time_scripts(t_rec_s: npt.ArrayLike, t_sim_s: npt.ArrayLike) -> list[tuple[int, str]]:
     """``(sample index, Lua)`` for the time changes of a track: the rate and pause state at the
     first sample, then ``setDeltaTime`` / ``setPause`` where the rate changes and ``setTime``
     where the time jumps. The script at index i takes effect at sample i."""
@@ -219,7 +226,7 @@ def format_script(t_rec_s: float, t_sim_s: float, script: str) -> str:
     return f"script {float(t_rec_s)!r} {float(t_sim_s)!r} 1 {text}"
 
 
-def format_recording(track: CameraTrack, scene, follow_rotation: bool = False) -> str:
+def format_recording(track: CameraTrack, scene: Scene, follow_rotation: bool = False) -> str:
     """The whole ``.osrectxt`` text: header, then time scripts and camera lines in time order."""
     scripts: dict[int, list[str]] = {}
     for i, s in time_scripts(track.t_s, track.t_tdb_s):
@@ -232,7 +239,7 @@ def format_recording(track: CameraTrack, scene, follow_rotation: bool = False) -
     return "\n".join(lines) + "\n"
 
 
-def write_recording(track: CameraTrack, path: str | Path, scene, follow_rotation: bool = False) -> Path:
+def write_recording(track: CameraTrack, path: str | Path, scene: Scene, follow_rotation: bool = False) -> Path:
     """Write ``track`` as an OpenSpace ASCII session recording (03.00), atomically."""
     return write_text_atomic(path, format_recording(track, scene, follow_rotation))
 
@@ -261,7 +268,7 @@ def _ascii_fields(version: str) -> list[str]:
         "scale", "F|-", "anchor"]
 
 
-def _keyframe(nums: dict, flag: str, anchor: str, where: str, line: int) -> CameraKeyframe:
+def _keyframe(nums: dict[str, float], flag: str, anchor: str, where: str, line: int) -> CameraKeyframe:
     if flag not in ("F", "-"):
         raise FormatError(f"{where}: follow-rotation flag must be 'F' or '-', got {flag!r}")
     q = np.array([nums["qw"], nums["qx"], nums["qy"], nums["qz"]])
@@ -320,7 +327,7 @@ class _Bytes:
     def __init__(self, data: bytes, offset: int, source: str) -> None:
         self.data, self.pos, self.source, self.entry = data, offset, source, 0
 
-    def take(self, fmt: str):
+    def take(self, fmt: str) -> tuple[Any, ...]:
         size = struct.calcsize(fmt)
         if self.pos + size > len(self.data):
             raise FormatError(f"{self.source}: binary entry {self.entry} is cut short at byte {self.pos} "
@@ -408,7 +415,7 @@ def parse_recording(text: str, source: str = "recording") -> list[CameraKeyframe
     return parse_recording_bytes(text.encode("utf-8"), source).keyframes
 
 
-def track_from_keyframes(keyframes: list[CameraKeyframe], scene, source: str = "recording") -> CameraTrack:
+def track_from_keyframes(keyframes: list[CameraKeyframe], scene: Scene, source: str = "recording") -> CameraTrack:
     """World-frame (ICRF) track for anchor-relative keyframes (anchors looked up in ``scene``)."""
     if not keyframes:
         raise FormatError(f"{source}: the recording holds no camera entries")
@@ -441,7 +448,7 @@ def read_recording_file(path: str | Path) -> Recording:
     return parse_recording_bytes(read_bytes(p, "an OpenSpace session recording"), str(p))
 
 
-def read_recording(path: str | Path, scene) -> CameraTrack:
+def read_recording(path: str | Path, scene: Scene) -> CameraTrack:
     """Read a session recording (ASCII or binary) into a world-frame (ICRF) :class:`CameraTrack`;
     ``t_s`` counts from its first camera entry."""
     p = Path(path)
