@@ -11,8 +11,10 @@ from __future__ import annotations
 import difflib
 from collections.abc import Iterable, Sequence
 from functools import cached_property
+from typing import Any, Literal, overload
 
 import numpy as np
+import numpy.typing as npt
 from scipy.spatial.transform import Rotation
 
 from domepilot.engine.ephemeris import check_range
@@ -44,7 +46,7 @@ class Scene:
                 raise SceneError(f"node {n.id!r}: parent {n.parent!r} is not defined before it")
             self._by_id[n.id] = n
         self._by_name = {n.name: n for n in all_nodes}
-        self._by_lower = {}
+        self._by_lower: dict[str, Node] = {}
         for n in all_nodes:
             self._by_lower.setdefault(n.id.lower(), n)
             self._by_lower.setdefault(n.name.lower(), n)
@@ -113,8 +115,11 @@ class Scene:
 
     # -- evaluation -------------------------------------------------------------------------
 
-    def _times(self, t_tdb_s) -> np.ndarray:
-        return np.atleast_1d(np.asarray(self.t_tdb_s if t_tdb_s is None else t_tdb_s, dtype=float))
+    def _times(self, t_tdb_s: npt.ArrayLike | None) -> npt.NDArray[np.float64]:
+        """J2000 TDB seconds as a 1-d float array; None: the scene time."""
+        t: npt.NDArray[np.float64] = np.atleast_1d(
+            np.asarray(self.t_tdb_s if t_tdb_s is None else t_tdb_s, dtype=float))
+        return t
 
     def _check_valid(self, node: Node, t: np.ndarray) -> None:
         if node.valid_from_tdb_s is not None and t.size and t.min() < node.valid_from_tdb_s:
@@ -122,15 +127,16 @@ class Scene:
                 f"node {node.id!r} has no position before {to_iso(node.valid_from_tdb_s)} "
                 f"(asked for {to_iso(float(t.min()))})")
 
-    def local_offset(self, node_id: str, t_tdb_s=None) -> np.ndarray:
+    def local_offset(self, node_id: str, t_tdb_s: npt.ArrayLike | None = None) -> np.ndarray:
         """Position of ``node_id`` relative to its parent, (n, 3) m, ICRF axes."""
         node = self.node(node_id)
         t = self._times(t_tdb_s)
         self._check_valid(node, t)
         return np.asarray(node.model.offset_m(self, t), dtype=float).reshape(len(t), 3)
 
-    def positions(self, node_id: str, t_tdb_s) -> np.ndarray:
-        """World positions (n, 3) in metres at J2000 TDB seconds ``t_tdb_s`` (array)."""
+    def positions(self, node_id: str, t_tdb_s: npt.ArrayLike | None) -> np.ndarray:
+        """World positions (n, 3) in metres at J2000 TDB seconds ``t_tdb_s`` (array; None: the
+        scene time)."""
         node = self.node(node_id)
         t = self._times(t_tdb_s)
         total = self.local_offset(node.id, t)
@@ -150,7 +156,16 @@ class Scene:
     def _positions_now(self) -> dict[str, np.ndarray]:
         return self.all_positions(None, as_dict=True)
 
-    def all_positions(self, t_tdb_s=None, *, as_dict: bool = False):
+    @overload
+    def all_positions(self, t_tdb_s: npt.ArrayLike | None = None, *,
+                      as_dict: Literal[False] = False) -> np.ndarray: ...
+
+    @overload
+    def all_positions(self, t_tdb_s: npt.ArrayLike | None = None, *,
+                      as_dict: Literal[True]) -> dict[str, np.ndarray]: ...
+
+    def all_positions(self, t_tdb_s: npt.ArrayLike | None = None, *,
+                      as_dict: bool = False) -> np.ndarray | dict[str, np.ndarray]:
         """Every node's world position: array (nodes, n, 3), or a dict id -> (3,) at one time.
 
         Parents are evaluated once and reused, and nodes with fixed offsets from the same parent
@@ -159,15 +174,18 @@ class Scene:
         t = self._times(t_tdb_s)
         out = np.zeros((len(self._all_nodes), len(t), 3))
         index = {n.id: i for i, n in enumerate(self._all_nodes)}
-        fixed_groups: dict[str | None, list[int]] = {}
+        # Parent id -> the indices of its children with fixed offsets, and those offsets (m).
+        fixed_groups: dict[str | None, tuple[list[int], list[tuple[float, float, float]]]] = {}
         for i, n in enumerate(self._all_nodes):
             if isinstance(n.model, Fixed) and (n.valid_from_tdb_s is None or n.valid_from_tdb_s <= t.min()):
-                fixed_groups.setdefault(n.parent, []).append(i)
+                group = fixed_groups.setdefault(n.parent, ([], []))
+                group[0].append(i)
+                group[1].append(n.model.offset)
                 continue
             local = self.local_offset(n.id, t)
             out[i] = local if n.parent is None else out[index[n.parent]] + local
-        for parent, members in fixed_groups.items():
-            offsets = np.array([self._all_nodes[i].model.offset for i in members], dtype=float)
+        for parent, (members, fixed) in fixed_groups.items():
+            offsets = np.array(fixed, dtype=float)
             base = out[index[parent]] if parent is not None else np.zeros((len(t), 3))
             out[members] = base[None, :, :] + offsets[:, None, :]
         if as_dict:
@@ -182,7 +200,7 @@ class Scene:
         """Whether the node has an IAU body-fixed frame."""
         return self.node(node_id).id in ROTATION_MODELS
 
-    def body_rotation(self, node_id: str, t_tdb_s=None) -> Rotation | None:
+    def body_rotation(self, node_id: str, t_tdb_s: np.ndarray | float | None = None) -> Rotation | None:
         """Body-fixed -> world (ICRF) rotation at the given time(s); None without a rotation model."""
         model = ROTATION_MODELS.get(self.node(node_id).id)
         if model is None:
@@ -190,7 +208,7 @@ class Scene:
         t = self.t_tdb_s if t_tdb_s is None else t_tdb_s
         return model.rotation(t)
 
-    def equator_rotation(self, node_id: str, t_tdb_s=None) -> Rotation:
+    def equator_rotation(self, node_id: str, t_tdb_s: npt.ArrayLike | None = None) -> Rotation:
         """Body equator (x to the node of the equator on the ICRF equator, z to the pole) -> world."""
         model = ROTATION_MODELS.get(self.node(node_id).id)
         t = np.atleast_1d(np.asarray(self.t_tdb_s if t_tdb_s is None else t_tdb_s, dtype=float))
@@ -228,7 +246,7 @@ class Scene:
 
     # -- output -----------------------------------------------------------------------------
 
-    def to_json(self) -> dict:
+    def to_json(self) -> dict[str, Any]:
         """The `domepilot scene --json` document."""
         pos = self._positions_now
         return {

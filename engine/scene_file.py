@@ -26,8 +26,9 @@ from typing import Any
 from domepilot.engine.catalog import ROOT_ID
 from domepilot.engine.errors import EngineError, SceneError
 from domepilot.engine.formats.text import read_utf8
-from domepilot.engine.motion import Fixed, Kepler, SurfaceSite, radec_vector_m
+from domepilot.engine.motion import Fixed, Kepler, PositionModel, SurfaceSite, radec_vector_m
 from domepilot.engine.node import KINDS, Node
+from domepilot.engine.scene import Scene
 from domepilot.engine.timeutil import parse_time
 from domepilot.limits import MAX_DISTANCE_M, MAX_PERIOD_S, MIN_PERIOD_S
 from domepilot.userfile import load_toml
@@ -40,7 +41,7 @@ _ORBIT_KEYS = {"semi_major_axis_m", "eccentricity", "inclination_deg", "ascendin
 _SURFACE_KEYS = {"latitude_deg", "longitude_deg", "altitude_m"}
 
 
-def load_scene_file(path: str | Path, scene) -> list[Node]:
+def load_scene_file(path: str | Path, scene: Scene) -> list[Node]:
     """Nodes from a TOML scene file, validated against ``scene`` (parents, duplicates)."""
 
     p = Path(path)
@@ -67,8 +68,9 @@ def _err(p: Path, i: int, key: str, message: str, node_id: str | None = None) ->
     return SceneError(f"{p}: {label}: key {key!r}: {message}")
 
 
-def _number(p, i, nid, table: dict, key: str, *, positive=False, default=None,
-            minimum: float | None = None, maximum: float | None = None) -> float:
+def _number(p: Path, i: int, nid: str, table: dict[str, Any], key: str, *, positive: bool = False,
+            default: float | None = None, minimum: float | None = None,
+            maximum: float | None = None) -> float:
     if key not in table:
         if default is not None:
             return float(default)
@@ -84,7 +86,7 @@ def _number(p, i, nid, table: dict, key: str, *, positive=False, default=None,
     return float(v)
 
 
-def _node(p: Path, i: int, entry: Any, known: set[str], scene) -> Node:
+def _node(p: Path, i: int, entry: Any, known: set[str], scene: Scene) -> Node:
     if not isinstance(entry, dict):
         raise SceneError(f"{p}: nodes[{i}]: expected a table")
     nid = entry.get("id")
@@ -123,17 +125,21 @@ def _node(p: Path, i: int, entry: Any, known: set[str], scene) -> Node:
     name = entry.get("name", nid)
     if not isinstance(name, str):
         raise _err(p, i, "name", "expected a string", nid)
-    return Node(nid, name, parent, kind, tuple(tags), radius, model, tuple(float(c) for c in color))
+    r, g, b = color
+    return Node(nid, name, parent, kind, tuple(tags), radius, model, (float(r), float(g), float(b)))
 
 
-def _placement(p, i, nid, entry, how, parent, scene):
+def _placement(p: Path, i: int, nid: str, entry: dict[str, Any], how: str, parent: str,
+               scene: Scene) -> PositionModel:
+    """The node's position model from its one placement key ``how`` (checked)."""
     if how == "position_m":
         v = entry["position_m"]
         if not (isinstance(v, list) and is_vec3(v)):
             raise _err(p, i, "position_m", f"expected three finite numbers (m), got {v!r}", nid)
         if max(abs(x) for x in v) > MAX_DISTANCE_M:
             raise _err(p, i, "position_m", f"each at most {MAX_DISTANCE_M:g} m in magnitude, got {v!r}", nid)
-        return Fixed(tuple(float(x) for x in v))
+        x, y, z = v
+        return Fixed((float(x), float(y), float(z)))
     if how == "ra_deg":
         ra = _number(p, i, nid, entry, "ra_deg")
         dec = _number(p, i, nid, entry, "dec_deg")
