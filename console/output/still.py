@@ -34,12 +34,9 @@ def show_still(spec: OutputSpec, image: np.ndarray, *, title: str = "domepilot",
     height, width = image.shape[:2]
     window = window_factory(spec, title=title, vsync=True)
     ctx = window.open()
-    texture = fbo = None
+    still = StillTexture()
     try:
-        with ctx:
-            texture = ctx.texture((width, height), 3, np.ascontiguousarray(image, np.uint8).tobytes(),
-                                  alignment=1)
-            fbo = ctx.framebuffer(color_attachments=[texture])
+        fbo = still.fbo_for(ctx, image)
         if say is not None:
             say(f"{spec.label}: {width} x {height} px on a {window.size_px[0]} x {window.size_px[1]} "
                 f"window ({window.gl_renderer}); Esc or Q in the window, or Ctrl-C, ends it")
@@ -60,21 +57,15 @@ def show_still(spec: OutputSpec, image: np.ndarray, *, title: str = "domepilot",
                 return "time"
             time.sleep(REDRAW_S)
     finally:
-        try:
-            if window.ctx is not None:
-                with window.ctx:
-                    if fbo is not None:
-                        fbo.release()
-                    if texture is not None:
-                        texture.release()
-        except Exception:  # noqa: BLE001 - the context may be gone with the window
-            pass
+        still.release()
         window.close()
 
 
 class StillTexture:
-    """A still picture as a framebuffer in one GL context, for :class:`OutputLayer` (quiet
-    hours' image): rewritten only when another picture comes. ``forget()`` drops it without
+    """A still picture as a framebuffer in one GL context, ready for :meth:`LiveWindow.present`
+    (the one upload of a picture for a window: ``show_still``, the output layer's quiet-hours
+    image, the rehearsal's status panel): RGB, uint8, row 0 = the picture's top row (the blit
+    flips it), rewritten only when another picture comes. ``forget()`` drops it without
     touching GL (its context died with a window); ``release()`` frees it in its context."""
 
     def __init__(self) -> None:
@@ -84,7 +75,8 @@ class StillTexture:
         self._image: np.ndarray | None = None
 
     def fbo_for(self, ctx: Any, image: np.ndarray) -> Any:
-        """The framebuffer holding ``image`` ((H, W, 3) uint8, row 0 = top) in ``ctx``."""
+        """The framebuffer holding ``image`` ((H, W, 3) uint8, row 0 = top) in ``ctx``; a new
+        texture only for another context or size, a write only for another array."""
         height, width = image.shape[:2]
         with ctx:
             if self.ctx is not ctx or self._texture is None or self._texture.size != (width, height):

@@ -195,19 +195,25 @@ class LiveWindow:
                 screen.use()
                 screen.clear(0.0, 0.0, 0.0, 1.0)
                 if fbo is not None:
-                    x, y, w, h = self.picture_rect(image_px)
-                    iw, ih = image_px
-                    self._bind(_GL_READ_FRAMEBUFFER, fbo.glo)
-                    self._bind(_GL_DRAW_FRAMEBUFFER, 0)
-                    # Destination y0 > y1 flips the image: top row first in, top row on top.
-                    self._blit(0, 0, iw, ih, x, y + h, x + w, y, _GL_COLOR_BUFFER_BIT,
-                               _GL_NEAREST if (w, h) == (iw, ih) else _GL_LINEAR)
-                    self._bind(_GL_READ_FRAMEBUFFER, 0)
+                    self.blit_picture(fbo, image_px, self.picture_rect(image_px))
                 self._overlay_and_flip()
         except WindowLost:
             raise
         except Exception as exc:  # noqa: BLE001 - pygame.error: the display went away
             raise WindowLost(f"{self.spec.label}: {exc}") from None
+
+    def blit_picture(self, fbo: Any, image_px: tuple[int, int], rect: tuple[int, int, int, int]) -> None:
+        """Blit ``fbo`` (``image_px`` = w, h; row 0 = top) onto ``rect`` of the window's
+        framebuffer (x, y from the bottom left, w, h; px), scaled if the sizes differ. Inside
+        ``with self.ctx``."""
+        x, y, w, h = rect
+        iw, ih = image_px
+        self._bind(_GL_READ_FRAMEBUFFER, fbo.glo)
+        self._bind(_GL_DRAW_FRAMEBUFFER, 0)
+        # Destination y0 > y1 flips the image: top row first in, top row on top.
+        self._blit(0, 0, iw, ih, x, y + h, x + w, y, _GL_COLOR_BUFFER_BIT,
+                   _GL_NEAREST if (w, h) == (iw, ih) else _GL_LINEAR)
+        self._bind(_GL_READ_FRAMEBUFFER, 0)
 
     def _overlay_and_flip(self) -> None:
         """The overlay, a check for a lost context, the swap (inside ``with self.ctx``)."""

@@ -21,6 +21,7 @@ import numpy as np
 
 from domepilot.console.errors import ConsoleError
 from domepilot.console.output.spec import OutputSpec
+from domepilot.console.output.still import StillTexture
 from domepilot.console.output.window import LiveWindow, WindowLost
 from domepilot.console.rehearse.panel import PanelLine
 from domepilot.engine.render.context import gl_function
@@ -39,9 +40,6 @@ WARN_RGB = (255, 170, 60)
 # devices key names whose pygame spelling differs (for scripted presses).
 _PYGAME_SPELLING = {"pagedown": "page down", "pageup": "page up", "enter": "return", "period": "."}
 _GL_READ_FRAMEBUFFER = 0x8CA8
-_GL_DRAW_FRAMEBUFFER = 0x8CA9
-_GL_COLOR_BUFFER_BIT = 0x4000
-_GL_NEAREST = 0x2600
 _GL_RGBA = 0x1908
 _GL_UNSIGNED_BYTE = 0x1401
 
@@ -86,7 +84,7 @@ class RehearsalWindow(LiveWindow):
         _, self.view_rect, self.panel_rect = rehearsal_layout(self.view_px)
         self.inputs: list[WindowEvent] = []
         self._lines: tuple[PanelLine, ...] | None = None
-        self._panel_texture: Any = None
+        self._panel = StillTexture()     # the panel's picture in the window's context
         self._panel_fbo: Any = None
         self._fonts: dict[str, Any] = {}
         self._dragging = False
@@ -99,10 +97,8 @@ class RehearsalWindow(LiveWindow):
             font = self.pg.font.Font
             self._fonts = {"title": font(None, 30), "state": font(None, 34), "text": font(None, 22),
                            "small": font(None, 20)}
-            with ctx:
-                _, _, pw, ph = self.panel_rect
-                self._panel_texture = ctx.texture((pw, ph), 3, alignment=1)
-                self._panel_fbo = ctx.framebuffer(color_attachments=[self._panel_texture])
+            _, _, pw, ph = self.panel_rect
+            self._panel_fbo = self._panel.fbo_for(ctx, np.full((ph, pw, 3), BACKGROUND, np.uint8))
         except Exception as exc:  # noqa: BLE001 - no fonts or no texture: no rehearsal window
             self.close()
             raise WindowLost(f"{self.spec.label}: cannot set up the status panel ({exc})") from None
@@ -120,7 +116,7 @@ class RehearsalWindow(LiveWindow):
     def set_panel(self, lines: Sequence[PanelLine]) -> None:
         """The panel's lines from now on (drawn into its texture only when they change)."""
         lines = tuple(lines)
-        if lines == self._lines or self._panel_texture is None:
+        if lines == self._lines or self._panel_fbo is None:
             self._lines = lines
             return
         self._lines = lines
@@ -142,18 +138,14 @@ class RehearsalWindow(LiveWindow):
             if line.value:
                 surface.blit(font.render(line.value, True, colour), (x + VALUE_COLUMN_PX, y))
             y += font.get_linesize() + 1
-        with self.ctx:
-            self._panel_texture.write(pg.image.tobytes(surface, "RGB"))   # row 0 = top
+        picture = np.frombuffer(pg.image.tobytes(surface, "RGB"), np.uint8).reshape(ph, pw, 3)  # row 0 = top
+        self._panel_fbo = self._panel.fbo_for(self.ctx, picture)
 
     def draw_overlay(self) -> None:
         """The panel, blitted beside the picture (flipped like it: texture row 0 is the top)."""
         if self._panel_fbo is not None:
             x, y, w, h = self.panel_rect
-            gy = self.size_px[1] - y - h
-            self._bind(_GL_READ_FRAMEBUFFER, self._panel_fbo.glo)
-            self._bind(_GL_DRAW_FRAMEBUFFER, 0)
-            self._blit(0, 0, w, h, x, gy + h, x + w, gy, _GL_COLOR_BUFFER_BIT, _GL_NEAREST)
-            self._bind(_GL_READ_FRAMEBUFFER, 0)
+            self.blit_picture(self._panel_fbo, (w, h), (x, self.size_px[1] - y - h, w, h))
         if self._capture is not None:
             path, self._capture = self._capture, None
             self._save_back_buffer(path)
@@ -252,14 +244,8 @@ class RehearsalWindow(LiveWindow):
 
     def close(self) -> None:
         """Release the panel's texture (while its context lives) and close the window."""
-        if self.ctx is not None and self._panel_fbo is not None:
-            try:
-                with self.ctx:
-                    self._panel_fbo.release()
-                    self._panel_texture.release()
-            except Exception:  # noqa: BLE001 - the context may be gone with the window
-                pass
-        self._panel_fbo = self._panel_texture = None
+        self._panel.release()
+        self._panel_fbo = None
         self._fonts = {}
         super().close()
 

@@ -12,6 +12,22 @@ from domepilot.console.exhibit.supervisor import Supervisor
 
 UTC = dt.UTC
 
+#: The part of a schedule most tests share: the idle orbit of the Earth and quiet hours from
+#: 18:00 to 09:00 (``quiet`` adds keys to that quiet entry).
+_IDLE_AND_QUIET = """
+[idle]
+behavior = "orbit"
+options = { target = "Earth", period_s = 600 }
+[[quiet]]
+from = "18:00"
+until = "09:00"
+"""
+
+
+def schedule_text(timezone: str, shows: str, quiet: str = "") -> str:
+    """A schedule's TOML: ``timezone``, the shared idle and quiet hours, then ``shows``."""
+    return f'\ntimezone = "{timezone}"' + _IDLE_AND_QUIET + (quiet + "\n" if quiet else "") + shows.lstrip("\n")
+
 
 def drive(sup: Supervisor, clock: FakeClock, seconds: float, step_s: float = 1.0) -> None:
     """Step the supervisor for ``seconds`` of fake time."""

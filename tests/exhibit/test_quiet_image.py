@@ -16,6 +16,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from exhelpers import schedule_text
 from PIL import Image
 
 from domepilot.console.cli import main
@@ -28,15 +29,7 @@ from domepilot.console.exhibit.supervisor import Supervisor
 
 UTC = dt.UTC
 KEY = "quiet[0].image"
-SCHEDULE = """
-timezone = "UTC"
-[idle]
-behavior = "orbit"
-options = { target = "Earth", period_s = 600 }
-[[quiet]]
-from = "18:00"
-until = "09:00"
-IMAGE
+SHOW = """
 [[show]]
 name = "a"
 show = "a.toml"
@@ -45,7 +38,8 @@ at = ["13:30"]
 
 
 def _schedule(write_schedule, image_line: str) -> Path:
-    return write_schedule(SCHEDULE.replace("IMAGE", image_line))
+    """A schedule whose quiet hours (18:00-09:00 UTC) have ``image_line`` (or nothing)."""
+    return write_schedule(schedule_text("UTC", SHOW, quiet=image_line))
 
 
 def _picture(w: int = 64, h: int = 40) -> np.ndarray:

@@ -5,19 +5,13 @@ from __future__ import annotations
 import datetime as dt
 
 import pytest
+from exhelpers import schedule_text
 
 from domepilot.console.cli import main
 from domepilot.console.errors import ShowFileError
 from domepilot.console.exhibit.schedule import load_schedule
 
-GOOD = """
-timezone = "Europe/Stockholm"
-[idle]
-behavior = "orbit"
-options = { target = "Earth", period_s = 600 }
-[[quiet]]
-from = "18:00"
-until = "09:00"
+GOOD = schedule_text("Europe/Stockholm", """
 [[show]]
 name = "a"
 show = "a.toml"
@@ -33,7 +27,7 @@ until = "16:00"
 name = "c"
 show = "a.toml"
 cron = "15 12 * * sun"
-"""
+""")
 
 
 def test_good_schedule_parses(write_schedule):

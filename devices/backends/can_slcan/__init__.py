@@ -95,6 +95,20 @@ def _ignore(_message: str) -> None:
     pass
 
 
+class _PortSetting:
+    """A setting of :class:`CheckedLines` that is the real port's setting of the same name
+    (seconds or None: ``timeout``, ``write_timeout``)."""
+
+    def __set_name__(self, owner: type, name: str) -> None:
+        self.name = name
+
+    def __get__(self, lines: CheckedLines, owner: type | None = None) -> float | None:
+        return getattr(lines._port(), self.name)   # type: ignore[no-any-return]
+
+    def __set__(self, lines: CheckedLines, value: float | None) -> None:
+        setattr(lines._port(), self.name, value)
+
+
 class CheckedLines:
     """A serial port for python-can's slcan bus that passes on only whole, well-formed lines.
 
@@ -138,23 +152,10 @@ class CheckedLines:
     def fileno(self) -> int:
         return int(self._port().fileno())
 
-    # -- settings python-can changes ------------------------------------------------------------
+    # -- settings python-can changes: the real port's ------------------------------------------
 
-    @property
-    def timeout(self) -> float | None:
-        return self._port().timeout   # type: ignore[no-any-return]
-
-    @timeout.setter
-    def timeout(self, value: float | None) -> None:
-        self._port().timeout = value
-
-    @property
-    def write_timeout(self) -> float | None:
-        return self._port().write_timeout   # type: ignore[no-any-return]
-
-    @write_timeout.setter
-    def write_timeout(self, value: float | None) -> None:
-        self._port().write_timeout = value
+    timeout = _PortSetting()
+    write_timeout = _PortSetting()
 
     # -- writing: straight through --------------------------------------------------------------
 
