@@ -285,6 +285,9 @@ ARRIVE_FRACTION = 0.15     # from looking at the end node to the end view
 # up to 14.5 deg/s over Mars on Perseverance -> Curiosity) ...
 AIM_START = 0.5           # the look eases from the big body's centre to the end node over
 AIM_END = 0.85            # this part of the time (Earth -> Curiosity: 1.67 -> 1.12 x thesis)
+# along the great circle between the two bearings: blending their azimuths and elevations swung the
+# view where the node's bearing passed near the up pole (its azimuth turning half a turn in a
+# second: Triton -> Apollo 11, 590 km over the Moon, 21.7 deg/s at 6 x the default duration).
 # ... and the final turn to the end view starts earlier: a moon's end view is turned well away
 # from its planet, a turn over the last 15 % was the fastest of the flight (Curiosity -> Phobos:
 # peak at 87 %, 1.62 -> 1.29 x thesis).
@@ -299,7 +302,7 @@ ARRIVE_NEAR_BIG_FRACTION = 0.3
 # flights within 1.5 x the thesis duration, 60 / 85 leaves 40 / 40, every limit met in each.
 POLE_FULL_DEG = 60.0
 POLE_FREE_DEG = 85.0
-TWIST_SAMPLES = 1025          # the up's twist is tabulated at this many time fractions
+TWIST_SAMPLES = 1025          # the up near the poles is tabulated at this many time fractions (PoleUp)
 
 
 class ComfortOrientation(OrientationModel):
@@ -312,7 +315,8 @@ class ComfortOrientation(OrientationModel):
     be solved for the profile's limits. Each look-at is at a node (fixed in the frame), never an
     aim point moving through space, so the view cannot "catch up" and whip round (thesis fig.
     8.6). Turns interpolate azimuth (about the roll reference) and elevation: a level pan and a
-    tilt, no roll. Which way round the camera pans when the end target is nearly behind it is
+    tilt, no roll (the look's blend from a big body's centre to the small end node beside it
+    follows the great circle between their bearings). Which way round the camera pans when the end target is nearly behind it is
     decided once per segment (:meth:`prepare`, at the middle of the flight), so a target straight
     behind can never flip the turn from one frame to the next.
     """
@@ -336,8 +340,7 @@ class ComfortOrientation(OrientationModel):
         self.switch_centre = 0.0     # centre (rad) of the window the pan angle is taken in
         self._centre_taus: np.ndarray | None = None   # ... and how it follows the flight
         self._centre_rad: np.ndarray | None = None
-        self._twist_taus: np.ndarray | None = None    # twist (rad) of the up about the view
-        self._twist_rad: np.ndarray | None = None     # axis against the level horizon
+        self._pole_up: PoleUp | None = None           # the up near the poles (pole_up)
         self._slerp: Slerp | None = None
 
     def _up(self, tau: FloatArray) -> FloatArray:
@@ -383,17 +386,14 @@ class ComfortOrientation(OrientationModel):
         diff += float(_wrap(diff[mid], 0.0)) - diff[mid]
         self._centre_taus, self._centre_rad = taus, diff
         self.switch_centre = float(diff[mid])
-        self._twist_taus = self._twist_rad = None
+        self._pole_up = None
         if self.roll_removal:
             fwd = self.forward(taus_all, offsets_all, frames_all)
-            self._twist_taus, self._twist_rad = pole_twist(taus_all, fwd, self._up(taus_all))
+            self._pole_up = pole_up(taus_all, fwd, np.broadcast_to(self._up(taus_all), fwd.shape))
 
-    def _twisted_up(self, tau: np.ndarray, fwd: np.ndarray) -> np.ndarray:
+    def _free_up(self, tau: np.ndarray, fwd: np.ndarray) -> np.ndarray:
         up = np.broadcast_to(self._up(tau), fwd.shape)
-        taus, rad = self._twist_taus, self._twist_rad
-        if taus is None or rad is None:
-            return up
-        return twist_up(up, fwd, np.interp(tau, taus, rad))
+        return up if self._pole_up is None else self._pole_up.at(tau, fwd, up)
 
     def _centre(self, tau: FloatArray) -> float | FloatArray:
         if self._centre_taus is None or self._centre_rad is None:
@@ -410,11 +410,11 @@ class ComfortOrientation(OrientationModel):
         up = np.broadcast_to(self._up(tau), (n, 3))
         _, look_e = self._looks(offsets_m, frame)
         h = self._helper
-        basis = _basis(up, h)   # the same azimuth frame for all three turns
+        basis = _basis(up, h)   # the same azimuth frame for both pans
         if isinstance(look_e, tuple):
             look_big, look_node = look_e
             w_node = easing.smootherstep_array((tau - AIM_START) / (AIM_END - AIM_START))
-            look_e = _turn(look_big, look_node, w_node, up, h, 0.0, basis)
+            look_e = great_circle(look_big, look_node, w_node)
         # The start view is held as a fixed direction (no tracking of the start node): a camera
         # leaving sideways past the body it looked at swept its view with the body's bearing
         # (Earth -> Curiosity: 19 deg/s at 11 % of the flight, 2.1 x the thesis duration).
@@ -435,7 +435,7 @@ class ComfortOrientation(OrientationModel):
         fwd = self.forward(tau, offsets_m, frame)
         if not self.roll_removal:
             return look_at_rotation(fwd, self._up(tau))
-        return look_at_rotation(fwd, self._twisted_up(tau, fwd))
+        return look_at_rotation(fwd, self._free_up(tau, fwd))
 
     @cached_property
     def _constants(self) -> tuple[Vec3, Vec3, Vec3, Vec3]:
@@ -466,7 +466,7 @@ class ComfortOrientation(OrientationModel):
             big = self._big_3
             look_big = _unit3((node[0] + big[0] - p[0], node[1] + big[1] - p[1], node[2] + big[2] - p[2]))
             w_node = easing.smootherstep((tau - AIM_START) / (AIM_END - AIM_START))
-            look_e = _turn_one(look_big, look_e, w_node, up, 0.0, basis)
+            look_e = _great_circle_one(look_big, look_e, w_node)
         a = f0
         b = _turn_one(look_e, f1, easing.smootherstep((tau - 1.0 + self.arrive) / self.arrive), up, 0.0,
                       basis)
@@ -474,9 +474,8 @@ class ComfortOrientation(OrientationModel):
         centre = (self.switch_centre if self._centre_taus is None or self._centre_rad is None
                   else float(np.interp(tau, self._centre_taus, self._centre_rad)))
         fwd = _turn_one(a, b, w, up, centre, basis)
-        taus, rad = self._twist_taus, self._twist_rad
-        if taus is not None and rad is not None:
-            up = _twist_up_one(up, fwd, float(np.interp(tau, taus, rad)))
+        if self._pole_up is not None:
+            up = self._pole_up.at_one(tau, fwd, up)
         return look_at_quat(fwd, up)
 
 
@@ -487,22 +486,114 @@ def _pole_weight(fwd: np.ndarray, up: np.ndarray) -> np.ndarray:
     return weight
 
 
-def pole_twist(taus: np.ndarray, fwd: np.ndarray, up: np.ndarray) -> tuple[np.ndarray | None, np.ndarray | None]:
-    """The twist (rad) of the up about the view axis at time fractions ``taus`` that keeps the
-    image from spinning near the poles, or (None, None) where the view never comes near one.
+def _transport(v: FloatArray, a: FloatArray, b: FloatArray) -> FloatArray:
+    """``v`` (n, 3) turned by the smallest rotation that takes unit ``a`` onto unit ``b`` (n, 3):
+    Rodrigues with the axis ``a x b`` unnormalised, ``v + k x v + k x (k x v) / (1 + a . b)``
+    (no transcendental function; ``a`` and ``b`` are never opposite between two samples)."""
+    k = cross(a, b)
+    kv = cross(k, v)
+    out: FloatArray = v + kv + cross(k, kv) / (1.0 + dot(a, b))[:, None]
+    return out
 
-    The level frame (a look-at with ``up``) turns about the view axis by ``sigma`` per interval.
-    Over each stretch of the flight where the pole weight ``g`` is positive, the twist adds
-    ``g (c - sigma)``, so the image turns at ``(1 - g) sigma + g c``: the level frame's turn
-    spread evenly by ``c``, chosen so that the stretch's twist sums to whole turns (the shorter
-    way round): the up is back on the level horizon where the stretch ends.
+
+def _transport_one(v: Vec3, a: Vec3, b: Vec3) -> Vec3:
+    """:func:`_transport` for one vector in Python floats (the same bits)."""
+    k = _cross3(a, b)
+    kv = _cross3(k, v)
+    kkv = _cross3(k, kv)
+    d = 1.0 + _dot3(a, b)
+    return (v[0] + kv[0] + kkv[0] / d, v[1] + kv[1] + kkv[1] / d, v[2] + kv[2] + kkv[2] / d)
+
+
+def _turn_about(v: FloatArray, axis: FloatArray, phi: FloatArray) -> FloatArray:
+    """``v`` (n, 3), perpendicular to the unit ``axis`` (n, 3), turned by ``phi`` (rad, n) about it."""
+    out: FloatArray = v * np.cos(phi)[:, None] + cross(axis, v) * np.sin(phi)[:, None]
+    return out
+
+
+@dataclass(frozen=True, eq=False)
+class PoleUp:
+    """The up along a flight whose view comes near a pole of the roll reference (:func:`pole_up`):
+    the twist of the up about the view axis against the level horizon, and the camera's up, at
+    knots ``taus`` (time fractions).
+
+    Between two knots the twist is interpolated linearly against the level horizon, except in
+    intervals next to a knot within ``POLE_FULL_DEG`` of a pole (``carried``): there the level
+    frame's own turn about the view axis (the pan's azimuth rate times the sine of the elevation,
+    without bound at the pole) can change many times over within an interval (a view passing
+    7 degrees from the pole turned it at 130 deg/s for a second, and the linear twist left
+    41 deg/s of spin between the knots on Triton -> Apollo 11). There each knot's up is carried to
+    the view of the moment by the smallest rotation of the view (parallel transport along its
+    short arc: no turn about the view axis) and the image turns evenly from the one carried up to
+    the other, so the spin between the knots is their own step over the time between them; the
+    level frame does not enter. Both give the knots' ups exactly at the knots.
     """
+
+    taus: FloatArray          # (m,) time fractions of the knots
+    twist: FloatArray         # (m,) twist (rad) of the up about the view axis against the level horizon
+    fwd: FloatArray           # (m, 3) view directions at the knots
+    up: FloatArray            # (m, 3) camera ups at the knots (perpendicular to ``fwd``)
+    carried: npt.NDArray[np.bool_]   # (m - 1,) intervals where the ups are carried along the view
+
+    def __post_init__(self) -> None:
+        freeze_arrays(self)
+
+    @cached_property
+    def _lists(self) -> tuple[list[float], list[Vec3], list[Vec3], list[bool]]:
+        return ([float(x) for x in self.taus], [_vec3(v) for v in self.fwd], [_vec3(v) for v in self.up],
+                [bool(x) for x in self.carried])
+
+    def at(self, tau: FloatArray, fwd: FloatArray, level_up: FloatArray) -> FloatArray:
+        """Reference ups (n, 3) for a look-at along ``fwd`` (n, 3) at time fractions ``tau``;
+        ``level_up`` (n, 3) is the roll reference there."""
+        tau = np.atleast_1d(np.asarray(tau, dtype=float))
+        fwd = np.asarray(fwd, dtype=float).reshape(-1, 3)
+        out = twist_up(np.broadcast_to(level_up, fwd.shape), fwd, np.interp(tau, self.taus, self.twist))
+        k = np.clip(np.searchsorted(self.taus, tau, side="right") - 1, 0, len(self.taus) - 2)
+        on = self.carried[k]
+        if not np.any(on):
+            return out
+        k, t, f = k[on], tau[on], fwd[on]
+        u = np.clip((t - self.taus[k]) / (self.taus[k + 1] - self.taus[k]), 0.0, 1.0)
+        p = _transport(self.up[k], self.fwd[k], f)
+        q = _transport(self.up[k + 1], self.fwd[k + 1], f)
+        theta = np.arctan2(dot(cross(p, q), f), dot(p, q))
+        out[on] = _turn_about(p, f, u * theta)
+        return out
+
+    def at_one(self, tau: float, fwd: Vec3, level_up: Vec3) -> Vec3:
+        """:meth:`at` for one instant in Python floats (the same bits)."""
+        taus, fwds, ups, carried = self._lists
+        k = min(max(bisect_right(taus, tau) - 1, 0), len(taus) - 2)
+        if not carried[k]:
+            return _twist_up_one(level_up, fwd, float(np.interp(tau, self.taus, self.twist)))
+        u = min(max((tau - taus[k]) / (taus[k + 1] - taus[k]), 0.0), 1.0)
+        p = _transport_one(ups[k], fwds[k], fwd)
+        q = _transport_one(ups[k + 1], fwds[k + 1], fwd)
+        phi = u * float(np.arctan2(_dot3(_cross3(p, q), fwd), _dot3(p, q)))
+        c, s = float(np.cos(phi)), float(np.sin(phi))
+        fxp = _cross3(fwd, p)
+        return (p[0] * c + fxp[0] * s, p[1] * c + fxp[1] * s, p[2] * c + fxp[2] * s)
+
+
+def pole_up(taus: np.ndarray, fwd: np.ndarray, up: np.ndarray) -> PoleUp | None:
+    """The up near the poles of the roll reference ``up`` (n, 3) along the view ``fwd`` (n, 3) at
+    time fractions ``taus`` (:class:`PoleUp`), or None where the view never comes near one.
+
+    The level frame (a look-at with ``up``) turns about the view axis by ``sigma`` from one knot
+    to the next: the angle from the previous knot's level up, carried along the view's short arc,
+    to this knot's. Over each stretch of the flight where the pole weight ``g`` is positive the
+    twist adds ``g (c - sigma)`` per interval, so the image turns by ``(1 - g) sigma + g c``: the
+    level frame's turn spread evenly by ``c``, chosen so that the stretch's twist sums to whole
+    turns (the shorter way round): the up is back on the level horizon where the stretch ends.
+    """
+    taus = np.asarray(taus, dtype=float)
     g = _pole_weight(fwd, up)
     if not np.any(g > 0.0):
-        return None, None
-    level = look_at_rotation(fwd, up)
-    step = (level[1:] * level[:-1].inv()).as_rotvec()
-    sigma = np.sum(step * normalize(fwd[:-1] + fwd[1:]), axis=1)
+        return None
+    level = up_of(look_at_rotation(fwd, up))
+    carried = _transport(level[:-1], fwd[:-1], fwd[1:])
+    sigma = np.arctan2(dot(cross(carried, level[1:]), fwd[1:]), dot(carried, level[1:]))
     gc = 0.5 * (g[:-1] + g[1:])
     twist = np.zeros(len(fwd))
     on = gc > 0.0
@@ -516,7 +607,10 @@ def pole_twist(taus: np.ndarray, fwd: np.ndarray, up: np.ndarray) -> tuple[np.nd
         # The stretch ends on whole turns (-whole of them): exactly, so the up is exactly level.
         twist[i1] = -2.0 * np.pi * whole
         twist[i1 + 1:] = twist[i1]
-    return np.asarray(taus, float), twist
+    phi = _reduced(twist)
+    knot_up = np.where((phi == 0.0)[:, None], level, _turn_about(level, fwd, phi))
+    near = g >= 1.0
+    return PoleUp(taus, twist, np.array(fwd, dtype=float), knot_up, near[:-1] | near[1:])
 
 
 def _reduced(phi: _Phi) -> _Phi:

@@ -69,3 +69,31 @@ def test_an_explicit_duration_that_spins_too_fast_is_reported(scene):
     figures = {k: q[k] for k in FIGS}
     spin = [v for v in comfort_violations(figures, path.duration, prof) if v["limit"] == "max_spin_deg_s"]
     assert spin and spin[0]["shortest_duration_s"] > 8.0
+
+
+def _pass_near_pole(miss_deg, tau):
+    """A view sweeping 120 degrees along a great circle that passes ``miss_deg`` from +Z."""
+    a = np.radians(-60.0 + 120.0 * np.asarray(tau, float))
+    m = np.radians(miss_deg)
+    return np.stack([np.sin(a), np.cos(a) * np.sin(m), np.cos(a) * np.cos(m)], axis=1)
+
+
+@pytest.mark.parametrize("miss_deg", [0.5, 2.0])
+def test_the_up_near_the_pole_spins_the_image_evenly_between_its_knots(miss_deg):
+    """Half a degree from the pole the level frame turns half a turn within a few knots of the
+    up's table; the up is carried along the view between the knots, so 16 x as densely as the
+    table the image turns at the even spread of the level frame's turn over the flight
+    (180 degrees less a little in 60 s: 3 deg/s), not faster."""
+    from domepilot.engine.path.orientation import TWIST_SAMPLES, pole_up
+
+    up = np.array([0.0, 0.0, 1.0])
+    knots = np.linspace(0.0, 1.0, TWIST_SAMPLES)
+    table = pole_up(knots, _pass_near_pole(miss_deg, knots), np.broadcast_to(up, (len(knots), 3)))
+    assert table is not None and table.carried.all()
+    tau = np.linspace(0.0, 1.0, 16 * (TWIST_SAMPLES - 1) + 1)
+    fwd = _pass_near_pole(miss_deg, tau)
+    rot = look_at_rotation(fwd, table.at(tau, fwd, np.broadcast_to(up, fwd.shape)))
+    assert np.allclose(forward_of(rot), fwd, atol=1e-12)
+    spin = spin_deg_s(rot, forward_of(rot), np.diff(tau) * 60.0)
+    assert spin.max() <= 3.0
+    assert spin.min() >= 0.97 * spin.max()

@@ -58,3 +58,47 @@ def test_a_body_passed_on_the_way_slows_the_flight(scene):
     assert problems == []
     seg = path.segments[0]
     assert seg.duration_s / seg.thesis_duration_s < 2.0     # measured 1.70
+
+
+# A 2.8 m probe 0.05 radii over Triton -> Apollo 11 on the head-mounted profile (bench seed 14):
+# 590 km over the Moon the view passes 4-7 degrees from the up reference's pole while it turns
+# from the Moon's centre to the site. The look's blend from the centre to the site interpolated
+# azimuth and elevation, so the site's bearing, whose azimuth swings through half a turn that near
+# the pole, swung the view (21.7 deg/s, 37 deg/s^2), and the up's twist, interpolated linearly
+# between its knots against a level frame turning at 130 deg/s, spun the image at 41 deg/s for
+# 3 allowed: capped at 6 x, the limits needed 85 x.
+TRITON_APOLLO = Case("Triton", 0.0491668, (0.163049, -0.613321, -0.772821), 2.79427,
+                     (0.28634, -0.245135, 0.926239), 11.3447, "Apollo11", "hmd")
+
+
+def test_a_view_passing_near_the_pole_over_the_moon_does_not_spin_the_image(scene):
+    from domepilot.engine.path.quality import motion_series
+    from domepilot.engine.profile import load_profile
+
+    sc, problems, path = flown(scene, TRITON_APOLLO)
+    assert problems == []
+    prof = load_profile("hmd")
+    seg = path.segments[0]
+    assert not seg.comfort.get("capped", False)
+    assert seg.duration_s / seg.thesis_duration_s < 4.0     # measured 3.18
+    q = path.quality()
+    assert 0.0 < q["max_spin_deg_s"] <= prof.max_spin_deg_s
+    assert q["max_angular_speed_deg_s"] <= prof.max_angular_speed_deg_s
+    # The pass near the pole (about 70 % of the time) sampled 8 x as densely as the report: the
+    # spin does not hide between the report's samples.
+    dense = motion_series(seg, 8 * int(np.ceil(seg.duration_s * 60.0)) + 1)
+    assert dense["spin_deg_s"].max() <= 1.05 * prof.max_spin_deg_s
+    up = np.asarray(seg.start.roll_reference, float)
+    off_pole = np.degrees(np.arccos(np.abs(dense["forward"] @ (up / np.linalg.norm(up)))))
+    assert off_pole.min() < 10.0          # it does pass near the pole
+
+
+def test_the_pose_of_one_instant_near_the_pole_is_the_sampled_one(scene):
+    """Frame by frame (Path.pose, Python floats) the up carried along the view near the pole has
+    the same bits as the vectorised sample."""
+    _, _, path = flown(scene, TRITON_APOLLO)
+    seg = path.segments[0]
+    t = np.linspace(0.69, 0.73, 401) * seg.duration_s
+    s = path.sample(t)
+    for i, ti in enumerate(t):
+        assert np.array_equal(path.pose(ti).rotation.as_quat(), s.rotations[i].as_quat()), ti

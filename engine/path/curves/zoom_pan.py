@@ -66,10 +66,10 @@ from domepilot.engine.path.curves.comfort import Comfort
 from domepilot.engine.path.orientation import (
     TWIST_SAMPLES,
     OrientationModel,
+    PoleUp,
     ReferenceUp,
     great_circle,
-    pole_twist,
-    twist_up,
+    pole_up,
 )
 from domepilot.engine.path.waypoints import Waypoint
 from domepilot.engine.rotation_models import ROTATION_MODELS
@@ -369,8 +369,7 @@ class ZoomPanOrientation(OrientationModel):
         self.f0, self.f1 = forward_of(r_start), forward_of(r_end)
         self.roll_removal = roll_removal
         self.reference = ReferenceUp.between(r_start, r_end, 0.0, start_up, end_up)
-        # (time fractions, twist rad) from prepare
-        self._twist: tuple[np.ndarray | None, np.ndarray | None] = (None, None)
+        self._pole_up: PoleUp | None = None      # the up near the poles, from prepare
 
     @cached_property
     def _trees(self) -> tuple[cKDTree, ...]:
@@ -437,13 +436,13 @@ class ZoomPanOrientation(OrientationModel):
         return great_circle(np.broadcast_to(self.f1, look.shape), fwd, w1)
 
     def prepare(self, taus: np.ndarray, offsets_m: np.ndarray, frames: np.ndarray) -> None:
-        """Tabulate the up's twist near the poles along the flight (orientation.pole_twist), so
-        the image does not spin where the view passes near the roll reference's pole."""
-        self._twist = (None, None)
+        """Tabulate the up near the poles along the flight (orientation.pole_up), so the image
+        does not spin where the view passes near the roll reference's pole."""
+        self._pole_up = None
         if self.roll_removal:
             taus = np.asarray(taus, float)
             fwd = self.forward(taus, offsets_m, frames)
-            self._twist = pole_twist(taus, fwd, np.broadcast_to(self.reference.at(taus), fwd.shape))
+            self._pole_up = pole_up(taus, fwd, np.broadcast_to(self.reference.at(taus), fwd.shape))
 
     def rotation(self, f: npt.ArrayLike, offsets_m: np.ndarray, frame: np.ndarray) -> Rotation:
         tau = np.atleast_1d(np.asarray(f, float))
@@ -451,9 +450,8 @@ class ZoomPanOrientation(OrientationModel):
         if not self.roll_removal:
             return look_at_rotation(fwd, up_of(slerp(self.r_start, self.r_end, np.clip(tau, 0.0, 1.0))))
         up = np.broadcast_to(self.reference.at(tau), fwd.shape)
-        taus, twist = self._twist
-        if taus is not None and twist is not None:
-            up = twist_up(up, fwd, np.interp(tau, taus, twist))
+        if self._pole_up is not None:
+            up = self._pole_up.at(tau, fwd, up)
         return look_at_rotation(fwd, up)
 
 
