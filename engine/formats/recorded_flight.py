@@ -21,8 +21,10 @@ times the recorded motion's. The recording's own time (``t_s``) is the replay ti
 from __future__ import annotations
 
 from pathlib import Path as FilePath
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
+import numpy.typing as npt
 from scipy.interpolate import CubicSpline
 from scipy.spatial.transform import Rotation, RotationSpline
 
@@ -43,6 +45,10 @@ from domepilot.engine.path.segment import SegmentState
 from domepilot.engine.path.spec import Stop
 from domepilot.engine.path.waypoints import Waypoint, valid_radius_m
 
+if TYPE_CHECKING:
+    from domepilot.engine.profile import Profile
+    from domepilot.engine.scene import Scene
+
 #: File name endings -> recording kind.
 KINDS = {".osrectxt": "openspace", ".osrec": "openspace", ".gsc": "gaiasky", ".csv": "track", ".json": "track"}
 #: The camera counts as at the recording's first pose within this (m, and rad).
@@ -59,7 +65,7 @@ def recording_kind(path: str | FilePath) -> str:
     return kind
 
 
-def read_any_track(path: str | FilePath, scene) -> CameraTrack:
+def read_any_track(path: str | FilePath, scene: Scene) -> CameraTrack:
     """The world-frame (ICRF) track of a recording file of any kind :data:`KINDS` names."""
     kind = recording_kind(path)
     if kind == "openspace":
@@ -76,21 +82,26 @@ class _Speed:
     def __init__(self, t_s: np.ndarray, offsets_m: np.ndarray) -> None:
         self.t, self.off = t_s, offsets_m
 
-    def speed_m_s(self, t_s) -> np.ndarray:
+    def speed_m_s(self, t_s: npt.ArrayLike) -> np.ndarray:
         t = np.atleast_1d(np.asarray(t_s, float))
         if len(self.t) < 2:
             return np.zeros(len(t))
         v = np.linalg.norm(np.diff(self.off, axis=0), axis=1) / np.maximum(np.diff(self.t), 1e-12)
         k = np.clip(np.searchsorted(self.t, t, side="right") - 1, 0, len(v) - 1)
-        return v[k]
+        speeds: np.ndarray = v[k]
+        return speeds
 
 
 class _Replayed:
     """What the path report asks of a segment's geometry and arc length: a replay has no
-    collision repairs, no proved clearance and no arc-length inversion."""
+    collision repairs, no proved clearance and no arc-length inversion. Every recorded sample is
+    a knot (the replay passes through each; debug drawings read ``knot_mask``)."""
 
-    repairs: tuple = ()
-    clearance = None
+    repairs: tuple[str, ...] = ()
+    clearance: dict[str, Any] | None = None
+
+    def __init__(self, n_samples: int) -> None:
+        self.knot_mask = np.ones(n_samples, dtype=bool)
 
     @staticmethod
     def max_inversion_error_m(_n: int) -> float:
@@ -103,10 +114,8 @@ class RecordedSegment:
 
     curve = "Recording"
     explicit_duration = True
-    geometry = _Replayed()
-    arclength = _Replayed()
 
-    def __init__(self, index: int, scene, anchor: str, t_s: np.ndarray, offsets_m: np.ndarray,
+    def __init__(self, index: int, scene: Scene, anchor: str, t_s: np.ndarray, offsets_m: np.ndarray,
                  rotations: Rotation) -> None:
         node = scene.node(anchor)
         centre = scene.position(node.id)
@@ -115,6 +124,7 @@ class RecordedSegment:
         self.t = np.asarray(t_s, float) - float(t_s[0])
         self.offsets = np.asarray(offsets_m, float)
         self.rotations = rotations
+        self.geometry = self.arclength = _Replayed(len(self.t))
         self.duration_s = float(self.t[-1])
         self.thesis_duration_s = self.duration_s
         steps = np.linalg.norm(np.diff(self.offsets, axis=0), axis=1)
@@ -135,7 +145,7 @@ class RecordedSegment:
         self.bodies = (idx.positions_m, idx.radii_m, None)
         self._offset_spline = CubicSpline(self.t, self.offsets, axis=0) if len(self.t) > 1 else None
         self._rotation_spline = RotationSpline(self.t, rotations) if len(self.t) > 1 else None
-        self.comfort: dict = {}
+        self.comfort: dict[str, Any] = {}
 
     @property
     def end_time_s(self) -> float:
@@ -145,7 +155,8 @@ class RecordedSegment:
     def stop_s(self) -> float:
         return 0.0
 
-    def _state(self, t_local_s: np.ndarray):
+    def _state(self, t_local_s: npt.ArrayLike) -> tuple[np.ndarray, Rotation, np.ndarray]:
+        """(offsets (n, 3) from the anchor's centre, m; rotations; travelled distances (n,), m)."""
         t = np.clip(np.atleast_1d(np.asarray(t_local_s, float)), 0.0, self.duration_s)
         if self._offset_spline is None or self._rotation_spline is None:
             n = len(t)
@@ -166,25 +177,31 @@ class RecordedSegment:
         distance = self.cumulative_m[k] * (1.0 - w[:, 0]) + self.cumulative_m[k + 1] * w[:, 0]
         return offset, rot, distance
 
-    def evaluate_one(self, t_local_s: float):
+    def evaluate_one(self, t_local_s: float) -> tuple[int, tuple[float, ...], tuple[float, ...], float, float]:
         offset, rot, distance = self._state(np.array([float(t_local_s)]))
         f = distance[0] / self.length_m if self.length_m > 0 else 1.0
         return 0, tuple(float(x) for x in offset[0]), tuple(float(x) for x in rot.as_quat()[0]), float(distance[0]), f
 
-    def evaluate(self, t_local_s):
+    def evaluate(self, t_local_s: np.ndarray) -> SegmentState:
         offset, rot, distance = self._state(t_local_s)
         frac = distance / self.length_m if self.length_m > 0 else np.ones(len(distance))
         return SegmentState(np.zeros(len(distance), dtype=int), offset, rot, distance, frac)
 
-    def world_position_m(self, state) -> np.ndarray:
-        return self.start.node_position_m + state.offset_m
+    def world_position_m(self, state: SegmentState) -> np.ndarray:
+        position: np.ndarray = self.start.node_position_m + state.offset_m
+        return position
 
-    def to_json(self) -> dict:
+    def control_points_world_m(self) -> np.ndarray:
+        """The recorded samples, world m at the scene's time (for drawing; each is a knot)."""
+        points: np.ndarray = self.start.node_position_m + self.offsets
+        return points
+
+    def to_json(self) -> dict[str, Any]:
         return {"index": self.index, "curve": self.curve, "target": self.target, "start_time": self.start_time_s,
                 "duration": self.duration_s, "length": self.length_m, "stop": self.stop.to_json()}
 
 
-def recorded_segments(track: CameraTrack, scene, first_index: int = 0) -> list[RecordedSegment]:
+def recorded_segments(track: CameraTrack, scene: Scene, first_index: int = 0) -> list[RecordedSegment]:
     """One :class:`RecordedSegment` per run of samples with the same anchor. A run ends on the
     next run's first sample, taken relative to this run's anchor (from the recorded world
     position), so the runs meet without a gap in time or place."""
@@ -212,27 +229,27 @@ def recorded_segments(track: CameraTrack, scene, first_index: int = 0) -> list[R
     return out
 
 
-def recorded_path(track: CameraTrack, scene, profile_name: str = "monitor"):
+def recorded_path(track: CameraTrack, scene: Scene, profile_name: str = "monitor") -> Path:
     """An :class:`engine.path.Path` replaying ``track``."""
 
-    segments: list = list(recorded_segments(track, scene))   # duck-typed Segments
-    return Path(segments, scene, profile_name)
+    return Path(recorded_segments(track, scene), scene, profile_name)
 
 
-def first_pose(track: CameraTrack, scene) -> Pose:
+def first_pose(track: CameraTrack, scene: Scene) -> Pose:
     """The recording's first pose at the scene's time (its anchor where the scene has it)."""
     off = track.anchor_offsets(scene)[0]
     return Pose(scene.position(track.anchor[0]) + off, rotation_from_wxyz(track.rotation_wxyz[0]), track.anchor[0])
 
 
-def at_first_pose(pose: Pose, track: CameraTrack, scene) -> bool:
+def at_first_pose(pose: Pose, track: CameraTrack, scene: Scene) -> bool:
     """True when ``pose`` is the recording's first pose (within :data:`AT_START_M` / ``_RAD``)."""
     first = first_pose(track, scene)
     return (float(np.linalg.norm(np.asarray(pose.position) - first.position)) <= AT_START_M
             and float((pose.rotation.inv() * first.rotation).magnitude()) <= AT_START_RAD)
 
 
-def joined_path(track: CameraTrack, scene, start: Pose, profile="monitor", curve: str | None = None):
+def joined_path(track: CameraTrack, scene: Scene, start: Pose, profile: str | FilePath | Profile = "monitor",
+                curve: str | None = None) -> Path:
     """The recorded flight from ``start``: a planned flight to its first pose first when the camera
     is not there, then the recording (one Path, so the runner flies it as one cue)."""
 
@@ -243,11 +260,11 @@ def joined_path(track: CameraTrack, scene, start: Pose, profile="monitor", curve
     target = NavigationState.from_pose(first, scene, track.anchor[0])
     join = create_path({"Instructions": [{"TargetType": "NavigationState", "NavigationState": target.to_dict()}]},
                        scene, start=start, profile=profile, curve=curve)
-    segments: list = list(join.segments) + recorded_segments(track, scene, len(join.segments))
+    segments = list(join.segments) + recorded_segments(track, scene, len(join.segments))
     return Path(segments, scene, join.profile, join.start_jump)
 
 
-def recording_report(path, profile) -> dict:
+def recording_report(path: Path, profile: Profile) -> dict[str, Any]:
     """The report of a recorded path's recorded segments as they were made: collisions with the
     scene's bodies (between samples too), and the comfort figures from the recorded samples
     themselves (not from the replay's interpolation between them), with the profile's limits
@@ -275,7 +292,7 @@ def recording_report(path, profile) -> dict:
             "violations": comfort_violations(figs, duration, profile)}
 
 
-def last_pose(track: CameraTrack, scene) -> Pose:
+def last_pose(track: CameraTrack, scene: Scene) -> Pose:
     """The recording's last pose at the scene's time."""
     off = track.anchor_offsets(scene)[-1]
     return Pose(scene.position(track.anchor[-1]) + off, rotation_from_wxyz(track.rotation_wxyz[-1]), track.anchor[-1])

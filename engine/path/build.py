@@ -363,6 +363,8 @@ def retime(path: Path, durations_s: Sequence[float]) -> Path:
     for seg, duration_s in zip(path.segments, durations_s):
         if isinstance(seg, JumpSegment):
             continue            # a jump takes no time, whatever its share
+        if not isinstance(seg, Segment):
+            raise ValueError(f"segment {seg.index} replays a recording: its times are the recording's")
         seg.set_duration(duration_s)
         seg.explicit_duration = True
         seg.comfort = {}        # a given duration is not solved for comfort

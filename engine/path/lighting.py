@@ -25,6 +25,7 @@ import numpy as np
 from domepilot.engine.camera import angle_between
 
 if TYPE_CHECKING:  # the segment module's report reads this one
+    from domepilot.engine.formats.recorded_flight import RecordedSegment
     from domepilot.engine.path.jump import JumpSegment
     from domepilot.engine.path.segment import Segment
     from domepilot.engine.scene import Scene
@@ -34,7 +35,7 @@ NEAR_FACTOR = 3.0         # the bigger body whose shadow counts: within this man
 DARK_PHASE_DEG = 120.0    # beyond this the camera sees mostly the night side
 
 
-def end_lighting(scene: Scene, seg: Segment | JumpSegment) -> dict[str, Any] | None:
+def end_lighting(scene: Scene, seg: Segment | JumpSegment | RecordedSegment) -> dict[str, Any] | None:
     """Lighting figures of ``seg``'s end view (see the module docstring); None without a Sun."""
     if "Sun" not in scene or seg.end.node_id == "Sun":
         return None

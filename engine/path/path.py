@@ -9,6 +9,7 @@ function of ``t``: ``pose(0)`` is the start state and ``pose(path.duration)`` th
 from __future__ import annotations
 
 from bisect import bisect_right
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
@@ -22,7 +23,8 @@ from domepilot.engine.path.debug import DebugGeometry, debug_geometry
 from domepilot.engine.path.jump import JumpSegment
 from domepilot.engine.path.segment import Segment
 
-if TYPE_CHECKING:  # traversal imports this module
+if TYPE_CHECKING:  # traversal imports this module; recorded flights import the path engine
+    from domepilot.engine.formats.recorded_flight import RecordedSegment
     from domepilot.engine.path.traversal import Traversal
     from domepilot.engine.scene import Scene
 
@@ -68,8 +70,8 @@ class PathSamples:
 class Path:
     """Segments in order; see the module docstring for the timeline."""
 
-    def __init__(self, segments: list[Segment | JumpSegment], scene: Scene, profile_name: str,
-                 start_jump: bool = False) -> None:
+    def __init__(self, segments: Sequence[Segment | JumpSegment | RecordedSegment], scene: Scene,
+                 profile_name: str, start_jump: bool = False) -> None:
         if not segments:
             raise ValueError("a path needs at least one segment")
         self.segments = segments

@@ -26,7 +26,8 @@ from domepilot.engine.path.segment import Segment, SegmentState
 from domepilot.engine.path.waypoints import Waypoint
 from domepilot.engine.spatial import RelevantIndex
 
-if TYPE_CHECKING:  # the path's report is this module's
+if TYPE_CHECKING:  # the path's report is this module's; recorded flights import the path engine
+    from domepilot.engine.formats.recorded_flight import RecordedSegment
     from domepilot.engine.path.path import Path
 
 FloatArray = npt.NDArray[np.float64]
@@ -234,7 +235,7 @@ def _jump_report(path: Path, seg: JumpSegment) -> dict[str, Any]:
     return out
 
 
-def segment_report(path: Path, seg: Segment | JumpSegment, fps: float) -> dict[str, Any]:
+def segment_report(path: Path, seg: Segment | JumpSegment | RecordedSegment, fps: float) -> dict[str, Any]:
     """Figures for one segment (see module docstring); an instant jump has its own."""
     if isinstance(seg, JumpSegment):
         return _jump_report(path, seg)

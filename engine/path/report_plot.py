@@ -20,6 +20,7 @@ from domepilot.engine.path.segment import Segment
 from domepilot.engine.profile import Profile, load_profile
 
 if TYPE_CHECKING:
+    from domepilot.engine.formats.recorded_flight import RecordedSegment
     from domepilot.engine.path.path import Path
 
 
@@ -40,7 +41,7 @@ def plot_path_report(path: Path, profile: str | Profile, out_png: str | FilePath
     from matplotlib.patches import Circle  # here: matplotlib only when plotting
 
     prof = load_profile(profile)
-    series: list[tuple[Segment | JumpSegment, dict[str, Any]]] = []
+    series: list[tuple[Segment | JumpSegment | RecordedSegment, dict[str, Any]]] = []
     for seg in path.segments:
         n = max(int(np.ceil(seg.duration_s * fps)) + 1, 241)
         m = motion_series(seg, n, prof.size_change_min_diameter_deg)

@@ -8,6 +8,8 @@ at a ``wait`` stop the traversal halts on the segment's end state until :meth:`c
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from domepilot.engine.easing import smootherstep
@@ -15,6 +17,9 @@ from domepilot.engine.path.jump import JumpSegment
 from domepilot.engine.path.path import Path, PathPose
 from domepilot.engine.path.segment import Segment
 from domepilot.engine.path.spec import StopKind
+
+if TYPE_CHECKING:  # recorded flights import the path engine
+    from domepilot.engine.formats.recorded_flight import RecordedSegment
 
 
 class Traversal:
@@ -100,7 +105,7 @@ class Traversal:
         self.t_s = new_t
         return self.path.pose(self.t_s)
 
-    def _pose_at_end_of(self, seg: Segment | JumpSegment, t_s: float) -> PathPose:
+    def _pose_at_end_of(self, seg: Segment | JumpSegment | RecordedSegment, t_s: float) -> PathPose:
         self.t_s = t_s
         s = self.path.sample([t_s], np.array([seg.index]))
         return PathPose(s.position[0], s.rotations[0], s.anchor[0], s.offset_m[0], t_s, seg.index,

@@ -113,3 +113,23 @@ def test_openspace_test_file_flies(scene):
     s = Scene.default(at=0.0)
     path = recorded_path(read_any_track(f, s), s)
     assert path.duration == pytest.approx(4.0) and path.segments[0].target == "Earth"
+
+
+def test_debug_geometry_of_a_recording_draws_its_samples_as_knots(track, scene):
+    path = recorded_path(track, scene)
+    geo = path.debug_geometry(20)
+    assert len(geo.control_points_m) == len(path.segments) == 2
+    # The anchor runs meet on one sample, which both runs hold: every sample once, that one twice.
+    points = np.vstack(geo.control_points_m)
+    assert len(points) == len(track) + 1
+    assert all(mask.dtype == bool and mask.all() and len(mask) == len(pts)
+               for mask, pts in zip(geo.knot_masks, geo.control_points_m))
+    nearest = np.min(np.linalg.norm(points[:, None, :] - track.position_m[None, :, :], axis=2), axis=1)
+    assert nearest.max() < 1e-6 * np.linalg.norm(track.anchor_offsets(scene), axis=1).min()
+
+
+def test_a_recording_is_not_retimed(track, scene):
+    from domepilot.engine.path.build import share_duration
+
+    with pytest.raises(ValueError, match="segment 0 replays a recording"):
+        share_duration(recorded_path(track, scene), 20.0)
