@@ -72,7 +72,21 @@ def main(argv: Sequence[str] | None = None) -> int:
             raise
         print(f"domepilot {args.command}: error: {exc}", file=sys.stderr)
         return status
+    finally:
+        _forget_caught_interrupt()
     return int(status or 0)
+
+
+def _forget_caught_interrupt() -> None:
+    """Let a Ctrl-C that a command caught end the process with the command's status.
+
+    CPython (3.11 at least) marks an interrupt that passed through exec() of a string (as the
+    creation of a dataclass does, e.g. in a module imported when Ctrl-C came) as unhandled,
+    even when it was caught later, and then ends the process by SIGINT instead of with the
+    status (130 here; `exhibit` catches it itself). Its next top-level evaluation of a string
+    clears that mark; this one is a constant and runs nothing.
+    """
+    exec("")  # noqa: S102 - a constant empty string, see the docstring
 
 
 if __name__ == "__main__":

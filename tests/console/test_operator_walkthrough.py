@@ -331,6 +331,31 @@ def test_ctrl_c_in_play_exits_130_with_a_whole_event_log(tmp_path):
     assert records and any(r.get("to") == "standby" for r in records)
 
 
+def test_ctrl_c_during_a_class_definition_still_exits_130(tmp_path):
+    """An interrupt that lands while a dataclass is being made (its methods come from exec() of
+    a string, e.g. in a module imported lazily mid-show) is CPython's 'unhandled' kind: without
+    care the process then dies by SIGINT (-2) although the CLI caught it and said so."""
+    probe = tmp_path / "interrupt_probe.py"
+    probe.write_text(
+        "import sys\n"
+        "from domepilot.console import cli\n"
+        "import domepilot.console.commands.scene as scene\n"
+        "def interrupted(args):\n"
+        "    exec('import dataclasses\\n@dataclasses.dataclass\\nclass Late:\\n    x: int = 0\\n'\n"
+        "         'raise KeyboardInterrupt')\n"
+        "register = scene.register\n"
+        "def patched(sub):\n"
+        "    register(sub)\n"
+        "    sub.choices['scene'].set_defaults(func=interrupted)\n"
+        "scene.register = patched\n"
+        "sys.exit(cli.main(['scene']))\n")
+    # -m, as the installed `domepilot` script and `python -m domepilot` run it.
+    done = subprocess.run([sys.executable, "-m", "interrupt_probe"], cwd=tmp_path, text=True,
+                          capture_output=True, timeout=60)
+    assert "domepilot scene: interrupted" in done.stderr and "Traceback" not in done.stderr
+    assert done.returncode == 130
+
+
 def test_an_interrupted_mp4_render_leaves_no_video(capsys, tmp_path, monkeypatch):
     """And an earlier complete video of the same name stays as it was."""
     pytest.importorskip("moderngl")
