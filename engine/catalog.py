@@ -3,9 +3,14 @@
 Sources:
 - Planets, Sun, Moon, Pluto system barycentre: JPL DE421 (engine.ephemeris).
 - Radii: IAU WGCCRE 2015 (Archinal et al. 2018), equatorial radii for the bounding spheres.
-- Moons: JPL Solar System Dynamics "Planetary Satellite Mean Elements" (epoch 2000-01-01.5 TDB,
-  elements w.r.t. the local Laplace plane, applied here to the planet's IAU equator; no
-  precession). Positions are good to a fraction of each orbit's radius, not to ephemeris accuracy.
+- Moons: JPL Solar System Dynamics "Planetary Satellite Mean Elements" (elements w.r.t. the
+  local Laplace plane, applied here to the planet's IAU equator; no precession; epoch 2000-01-01.5
+  TDB, but 1950-01-01.0 TT for Phobos and Deimos, whose table is MAR080's). Positions are good to a
+  fraction of each orbit's radius, not to ephemeris accuracy.
+- Enceladus, Rhea: circular orbits in Saturn's IAU equator at the mean longitudes and mean
+  motions of Meeus, Astronomical Algorithms, 2nd ed., ch. 46 (the "mean anomaly" column holds the
+  mean longitude at J2000 from the ascending node of Saturn's equator on the ICRF equator;
+  ``python tests/reference/meeus_saturn_angles.py`` prints it).
 - Io, Europa, Ganymede, Callisto: circular orbits in Jupiter's IAU equator at the mean longitudes
   of Lieske's E5 theory as Meeus gives them (Astronomical Algorithms, 2nd ed., ch. 44): the
   "mean anomaly" column holds the mean longitude at J2000 TDB, reckoned from the ascending node
@@ -66,19 +71,30 @@ def _planet(id_: str, naif_bary: int, naif_body: int | None, radius_km: float, t
 
 # (id, parent, a_km, e, i_deg, node_deg, argp_deg, M_deg, period_days, radius_km, color)
 _MOONS = (
-    ("Phobos", "Mars", 9376.0, 0.0151, 1.075, 207.784, 150.057, 91.059, 0.3189, 13.0, (0.45, 0.4, 0.35)),
-    ("Deimos", "Mars", 23458.0, 0.0002, 1.788, 24.525, 260.729, 325.329, 1.2624, 7.8, (0.55, 0.5, 0.45)),
+    # Phobos and Deimos: JPL's MAR080 elements, epoch 1950 Jan 1.0 TT (_EPOCH_TDB_S); the
+    # periods from the table's longitude rates n (1128.8447569 and 285.1618790 deg/day).
+    ("Phobos", "Mars", 9376.0, 0.0151, 1.075, 207.784, 150.057, 91.059, 360.0 / 1128.8447569, 13.0,
+     (0.45, 0.4, 0.35)),
+    ("Deimos", "Mars", 23458.0, 0.0002, 1.788, 24.525, 260.729, 325.329, 360.0 / 285.1618790, 7.8,
+     (0.55, 0.5, 0.45)),
     # The Galilean moons: circular, in Jupiter's equator, at Lieske's mean longitudes (below).
     ("Io", "Jupiter", 421800.0, 0.0, 0.0, 0.0, 0.0, 19.9063, 1.769138, 1821.49, (0.9, 0.8, 0.4)),
     ("Europa", "Jupiter", 671100.0, 0.0, 0.0, 0.0, 0.0, 214.5135, 3.551181, 1560.8, (0.85, 0.8, 0.7)),
     ("Ganymede", "Jupiter", 1070400.0, 0.0, 0.0, 0.0, 0.0, 221.8171, 7.154553, 2631.2, (0.6, 0.55, 0.5)),
     ("Callisto", "Jupiter", 1882700.0, 0.0, 0.0, 0.0, 0.0, 80.9086, 16.689017, 2410.3, (0.4, 0.37, 0.33)),
-    ("Enceladus", "Saturn", 238400.0, 0.0047, 0.009, 169.5, 211.9, 281.0, 1.370218, 252.1, (0.95, 0.95, 0.97)),
-    ("Rhea", "Saturn", 527100.0, 0.0010, 0.333, 311.531, 256.6, 31.5, 4.518212, 763.5, (0.8, 0.78, 0.75)),
+    # Enceladus and Rhea: circular, in Saturn's equator, at Meeus's mean longitudes (ch. 46).
+    ("Enceladus", "Saturn", 238400.0, 0.0, 0.0, 0.0, 0.0, 182.2824, 360.0 / 262.7319002, 252.1,
+     (0.95, 0.95, 0.97)),
+    ("Rhea", "Saturn", 527100.0, 0.0, 0.0, 0.0, 0.0, 52.3966, 360.0 / 79.6900472, 763.5, (0.8, 0.78, 0.75)),
     ("Titan", "Saturn", 1221900.0, 0.0288, 0.306, 28.060, 180.532, 163.310, 15.945421, 2574.73, (0.85, 0.65, 0.3)),
     ("Triton", "Neptune", 354759.0, 0.0000, 156.865, 177.608, 0.0, 352.257, 5.876854, 1352.6, (0.8, 0.75, 0.75)),
     ("Charon", "Pluto", 19591.0, 0.0002, 0.080, 26.928, 146.106, 131.070, 6.387230, 606.0, (0.6, 0.58, 0.55)),
 )
+
+# Element epochs other than J2000 TDB, J2000 seconds: MAR080's 1950 Jan 1.0 TT (JD 2433282.5;
+# TT and TDB differ by under 2 ms).
+_MAR080_EPOCH_TDB_S = (2433282.5 - 2451545.0) * SECONDS_PER_DAY
+_EPOCH_TDB_S = {"Phobos": _MAR080_EPOCH_TDB_S, "Deimos": _MAR080_EPOCH_TDB_S}
 
 # Charon / (Pluto + Charon) mass ratio (Brozovic et al. 2015: GM 105.88 and 869.3 km^3/s^2).
 CHARON_MASS_RATIO = 105.88 / (869.3 + 105.88)
@@ -106,7 +122,8 @@ def builtin_nodes() -> list[Node]:
     for (id_, parent, a_km, e, inc, node, argp, m0, period_d, radius_km, color) in _MOONS:
         nodes.append(_node(
             id_, id_, parent, "moon", ("moon_solarSystem", f"moon_{parent.lower()}"), radius_km * KM,
-            Kepler(a_km * KM, e, inc, node, argp, m0, period_d * SECONDS_PER_DAY, 0.0, "equator", parent),
+            Kepler(a_km * KM, e, inc, node, argp, m0, period_d * SECONDS_PER_DAY, _EPOCH_TDB_S.get(id_, 0.0),
+                   "equator", parent),
             color))
     nodes += [
         _node("ISS", "International Space Station", "Earth", "spacecraft", ("spacecraft", "earth_satellite"),

@@ -16,7 +16,8 @@ def _end(scene, curve):
     return path, path.segments[0].end
 
 
-def test_comfort_ends_on_the_side_flown_in_from_with_mars_beside_the_view(scene):
+def test_comfort_ends_on_the_side_flown_in_from_with_mars_beside_the_view(phobos_behind_mars):
+    scene = phobos_behind_mars   # Phobos below the rover's horizon (conftest)
     path, end = _end(scene, "Comfort")
     phobos, mars = scene.position("Phobos"), scene.position("Mars")
     outward = phobos - mars
@@ -35,13 +36,15 @@ def test_comfort_ends_on_the_side_flown_in_from_with_mars_beside_the_view(scene)
 
 
 @pytest.mark.parametrize("curve", ["Linear", "ZoomOutOverview", "AvoidCollision"])
-def test_thesis_curves_keep_the_view_from_behind(scene, curve):
+def test_thesis_curves_keep_the_view_from_behind(phobos_behind_mars, curve):
+    scene = phobos_behind_mars   # Phobos below the rover's horizon (conftest)
     _, end = _end(scene, curve)
     outward = scene.position("Phobos") - scene.position("Mars")
     assert float(angle_between(end.offset_m, outward)) < 1e-9
 
 
-def test_curiosity_to_phobos_is_within_one_and_a_half_thesis_durations_nearly(scene):
+def test_curiosity_to_phobos_is_within_one_and_a_half_thesis_durations_nearly(phobos_behind_mars):
+    scene = phobos_behind_mars   # Phobos below the rover's horizon (conftest)
     path, _ = _end(scene, "Comfort")
     seg = path.segments[0]
     # Was 2.25 x with the view from behind Phobos (the camera swung round it on arrival).

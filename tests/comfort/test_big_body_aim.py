@@ -83,7 +83,8 @@ def test_flights_to_curiosity_are_shorter_and_meet_the_limits(scene, profile, st
 
 
 @pytest.mark.parametrize("profile", ["dome-unidirectional", "dome-omnidirectional"])
-def test_curiosity_to_phobos_turns_to_its_end_view_earlier_and_is_shorter(scene, profile):
+def test_curiosity_to_phobos_turns_to_its_end_view_earlier_and_is_shorter(phobos_behind_mars, profile):
+    scene = phobos_behind_mars   # Phobos below the rover's horizon (conftest)
     # Before: 1.62 / 1.67 x the thesis duration, peak angular speed at 87 % of the flight.
     path = create_path({"Instructions": [{"Target": "Phobos"}]}, scene, start="Curiosity", profile=profile)
     assert path.duration / path.segments[0].thesis_duration_s < 1.4

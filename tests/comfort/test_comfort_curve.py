@@ -81,7 +81,8 @@ def test_fig_8_6_no_view_whip(scene):
     assert turn.max() <= 15.0 * window
 
 
-def test_proved_clearance_is_a_true_lower_bound(scene):
+def test_proved_clearance_is_a_true_lower_bound(phobos_behind_mars):
+    scene = phobos_behind_mars   # Phobos below the rover's horizon (conftest)
     path = create_path({"Target": "Phobos"}, scene, start="Curiosity")
     seg = path.segments[0]
     idx = scene.relevant

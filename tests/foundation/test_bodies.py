@@ -69,7 +69,7 @@ def test_moon_keeps_one_face_to_earth(scene):
 
 @pytest.mark.parametrize("moon,parent,a_km,e,period_d", [
     ("Io", "Jupiter", 421800, 0.0, 1.769138), ("Titan", "Saturn", 1221900, 0.0288, 15.945421),
-    ("Phobos", "Mars", 9376, 0.0151, 0.3189), ("Triton", "Neptune", 354759, 0.0, 5.876854),
+    ("Phobos", "Mars", 9376, 0.0151, 360 / 1128.8447569), ("Triton", "Neptune", 354759, 0.0, 5.876854),
     ("Charon", "Pluto", 19591, 0.0002, 6.387230)])
 def test_moon_orbits(scene, moon, parent, a_km, e, period_d):
     t = scene.t_tdb_s + np.linspace(0, period_d * DAY, 50)
