@@ -291,6 +291,11 @@ AIM_END = 0.85            # this part of the time (Earth -> Curiosity: 1.67 -> 1
 # ... and the final turn to the end view starts earlier: a moon's end view is turned well away
 # from its planet, a turn over the last 15 % was the fastest of the flight (Curiosity -> Phobos:
 # peak at 87 %, 1.62 -> 1.29 x thesis).
+# The same where the end view lies within POLE_FULL_DEG of a pole of the roll reference: the end
+# view is level by definition, so the up's twist near the pole (pole_up) must be spread over the
+# part of the arrival that comes near the pole, and a turn over the last 15 % spun the image at
+# the even spread of the level frame's turn over that short stretch (a probe over Uranus -> JWST
+# on the hmd profile: 3.2 deg/s for 3 allowed at the 6 x cap; 2.69 x with the longer turn).
 ARRIVE_NEAR_BIG_FRACTION = 0.3
 # A level horizon spins the image at the pan's azimuth rate times the sine of the elevation, and
 # whips near the up pole (the issue measured Europa -> Callisto at 22.6 deg/s about the view
@@ -330,12 +335,14 @@ class ComfortOrientation(OrientationModel):
         self.delta = np.asarray(node_delta_m, float)
         # The big body's centre as an offset from the end node (None: no big body near the end).
         self.end_big = None if end_big_m is None else np.asarray(end_big_m, float)
-        self.arrive = ARRIVE_FRACTION if end_big_m is None else ARRIVE_NEAR_BIG_FRACTION
         self.r_start, self.r_end = r_start, r_end
         self.f0 = forward_of(r_start)
         self.f1 = forward_of(r_end)
         self.roll_removal = roll_removal
         self.reference = ReferenceUp.between(r_start, r_end, 0.0, start_up, end_up)
+        end_pole_cos = abs(float(dot(self.f1, self.reference.at(np.array([1.0]))[0])))
+        near = end_big_m is not None or end_pole_cos > math.cos(math.radians(POLE_FULL_DEG))
+        self.arrive = ARRIVE_NEAR_BIG_FRACTION if near else ARRIVE_FRACTION
         self._helper = _helper_axis(self.reference.start_up)
         self.switch_centre = 0.0     # centre (rad) of the window the pan angle is taken in
         self._centre_taus: np.ndarray | None = None   # ... and how it follows the flight

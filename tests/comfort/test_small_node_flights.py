@@ -102,3 +102,21 @@ def test_the_pose_of_one_instant_near_the_pole_is_the_sampled_one(scene):
     s = path.sample(t)
     for i, ti in enumerate(t):
         assert np.array_equal(path.pose(ti).rotation.as_quat(), s.rotations[i].as_quat()), ti
+
+
+def test_an_end_view_near_the_pole_turns_to_it_over_a_longer_arrival(scene):
+    # A 1.4 m probe just over Uranus -> JWST on the head-mounted profile (bench seed 1): the end
+    # view lies 25 degrees from the up reference's pole and is level by definition, so the level
+    # frame's turn as the view swung up to it had to be undone within the last 15 % of the time
+    # (the view dipped to the level band just before): spin 3.2 deg/s for 3 allowed at the 6 x
+    # cap. The arrival turn takes the last 30 % where the end view is that near a pole.
+    from domepilot.engine.profile import load_profile
+
+    case = Case("Uranus", 0.000386193, (-0.46316, 0.302115, -0.833192), 1.39944,
+                (0.104382, -0.0396217, 0.993748), 2.2923, "JWST", "hmd")
+    _, problems, path = flown(scene, case)
+    assert problems == []
+    seg = path.segments[0]
+    assert seg.geometry.orientation.arrive == 0.3
+    assert seg.duration_s / seg.thesis_duration_s < 4.0     # measured 2.69
+    assert path.quality()["max_spin_deg_s"] <= load_profile("hmd").max_spin_deg_s
