@@ -1,9 +1,9 @@
 """Where the other built-in moons are along their orbits, against two independent sources.
 
-- The IAU rotational elements: Phobos, Deimos, Enceladus, Rhea and Charon keep one face to their
-  planet, and the IAU's prime meridian of such a moon is its mean sub-planet meridian, so the
+- The IAU rotational elements: Phobos, Deimos, Enceladus, Rhea, Triton and Charon keep one face
+  to their planet, and the IAU's prime meridian of such a moon is its mean sub-planet meridian, so the
   planet-to-moon direction is the body-fixed -x axis. Values: the IAU 2009 report as NAIF's
-  pck00010.tpc gives them (Phobos, Deimos, Enceladus, Rhea) and the IAU 2015 report (Archinal et
+  pck00010.tpc gives them (Phobos, Deimos, Enceladus, Rhea, Triton) and the IAU 2015 report (Archinal et
   al. 2018; Charon, with Pluto's pole as the catalogue uses it).
 - Meeus, Astronomical Algorithms, 2nd ed., ch. 46: the mean longitudes of Enceladus and Rhea
   (tests/reference/meeus_saturn_angles.py).
@@ -49,6 +49,14 @@ def iau_pole_and_meridian(moon: str, d: float) -> tuple[float, float, float]:
         s7 = 345.20 - 1016.3 * T
         return (40.38 - 0.036 * T + 3.10 * _sin(s7), 83.55 - 0.004 * T - 0.35 * _cos(s7),
                 235.16 + 79.6900478 * d - 3.08 * _sin(s7))
+    if moon == "Triton":
+        n7 = 177.85 + 52.316 * T
+        ra = 299.36 - sum(k * _sin(j * n7) for j, k in enumerate(
+            (32.35, 6.28, 2.08, 0.74, 0.28, 0.11, 0.07, 0.02, 0.01), start=1))
+        dec = 41.17 + sum(k * _cos(j * n7) for j, k in enumerate((22.55, 2.10, 0.55, 0.16, 0.05, 0.02, 0.01), start=1))
+        w = 296.53 - 61.2572637 * d + sum(k * _sin(j * n7) for j, k in enumerate(
+            (22.25, 6.73, 2.05, 0.74, 0.28, 0.11, 0.05, 0.02, 0.01), start=1))
+        return ra, dec, w
     if moon == "Charon":
         return 132.993, -6.163, 122.695 + 56.3625225 * d
     raise KeyError(moon)
@@ -74,8 +82,10 @@ def _angle_about(pole: np.ndarray, a: np.ndarray, b: np.ndarray) -> float:
 #: Enceladus and Rhea: the IAU fixes their meridians by surface features, which put them 3.9
 #: and 2.6 deg from Meeus's mean longitudes (Enceladus' W0 was 2.82 deg, 3.5 deg less, in the
 #: 2006 report): 5 deg. Charon: 1.4 deg at J2000, and the table's period (6.387230 d against the
-#: synchronous 6.3872273 d) drifts 0.022 deg a year: 3 deg over 1950-2053.
-IAU_TOL_DEG = {"Phobos": 7.0, "Deimos": 3.0, "Enceladus": 5.0, "Rhea": 5.0, "Charon": 3.0}
+#: synchronous 6.3872273 d) drifts 0.022 deg a year: 3 deg over 1950-2053. Triton: its node
+#: stays at its J2000 place while the real one turns once in 687 years (27 deg in 50 years, on
+#: an orbit tilted 23 deg from Neptune's equator), 2.7 deg on average and 5.4 at worst: 7 deg.
+IAU_TOL_DEG = {"Phobos": 7.0, "Deimos": 3.0, "Enceladus": 5.0, "Rhea": 5.0, "Charon": 3.0, "Triton": 7.0}
 
 
 @pytest.mark.parametrize("moon", list(IAU_TOL_DEG))
