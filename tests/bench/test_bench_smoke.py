@@ -27,6 +27,7 @@ QUICK_RUNS = {
     "scenarios.py": (["--only", "Earth -> Moon", "--curves", "Comfort"], "Earth -> Moon"),
     "flight_properties.py": (["--quick"], "checked 5 flights"),
     "bench_live.py": (["--quick"], "GL_RENDERER"),
+    "bench_live_cpu.py": (["--quick", "--stages", "--profile", "5"], "final pass"),
 }
 
 pytestmark = pytest.mark.slow
