@@ -93,7 +93,10 @@ def test_a_timed_cue_through_waypoints_is_planned_once_with_the_same_bits(tmp_pa
         assert seg.controls_start.tobytes() == first.controls_start.tobytes()
     same = [a.controls_start.tobytes() == b.controls_start.tobytes()
             for a, b in zip(path.segments, before.segments)]
-    assert sum(same) >= 2
+    # The first segment's construction does not depend on its pace (the Comfort cases' first
+    # waypoint has its own Linear curve); a later one may (above), and once one differs, the
+    # ones after it start elsewhere. Where the geometry is the same, the bits must be.
+    assert same[0]
     for seg, other, alike in zip(path.segments, before.segments, same):
         if not alike:
             continue
