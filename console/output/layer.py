@@ -142,6 +142,11 @@ class OutputLayer:
                       window_px=list(window.size_px), image_px=list(self.image_px),
                       screen_px=list(window.screen_px) if window.screen_px else None,
                       vsync=window.vsync, readback=self._sinks_wanted())
+            note = getattr(window, "x_note", None)
+            if first and note:
+                # The operator hears it before the show, not when the X server dies.
+                self._log("warning", spec, reason=f"the X server going away would end this "
+                          f"process: {note}")
         else:
             slot.part = open_sink(spec, fps=self.fps, size_px=self.image_px, fmt=self.folder_format,
                                   workers=self.workers, first_index=self.first_index if first else self._index,
@@ -387,7 +392,12 @@ class OutputLayer:
         window = self.window
         if window is None:
             return False
-        window.grab_screen(path)
+        try:
+            window.grab_screen(path)
+        except Exception as exc:  # noqa: BLE001 - the X server may have just gone: the show goes on
+            if self.events is not None:
+                self.events.write("output", self.clock(), output="screenshot", status="failed",
+                                  reason=str(exc))
         return True
 
     def _slot_of(self, part: Any) -> _Slot:

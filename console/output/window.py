@@ -14,6 +14,8 @@ True only where the driver accepted the interval and the renderer is not a softw
 
 Faults raise :class:`WindowLost` (closed by the operator or the window manager, the display
 gone, the GL context lost); the output layer closes the window and opens a new one later.
+The X server itself going away is outlived where libX11 allows it (console.output.xlink):
+``x_note`` says why not where it does not.
 """
 
 from __future__ import annotations
@@ -24,6 +26,7 @@ import warnings
 from typing import Any
 
 from domepilot.console.errors import OutputError
+from domepilot.console.output import xlink
 from domepilot.console.output.spec import OutputSpec
 from domepilot.engine.optional import import_optional
 from domepilot.engine.render.context import gl_function, is_software_renderer
@@ -122,6 +125,9 @@ class LiveWindow:
         self.gl_renderer = ""
         self._blit: Any = None
         self._bind: Any = None
+        self._xlink: xlink.XLink | None = None
+        #: Why the X server's death would end the process (None where it is outlived).
+        self.x_note: str | None = None
 
     def open(self) -> Any:
         os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")
@@ -132,7 +138,15 @@ class LiveWindow:
         pg = import_optional("pygame", "live", "the live window output")
         self.pg = pg
         try:
-            pg.display.init()
+            with xlink.opening() as opened:
+                pg.display.init()
+            # Reopened later, the window goes where it went first: SDL must not fall back to
+            # another video driver (offscreen, KMS) while the X server is away.
+            os.environ.setdefault("SDL_VIDEODRIVER", pg.display.get_driver())
+            if pg.display.get_driver() == "x11":
+                self._xlink = xlink.watch(opened)
+                self.x_note = None if self._xlink is not None else (
+                    xlink.unsupported() or "SDL's X connections were not found")
             screens = pg.display.get_desktop_sizes()
             screen = self.spec.screen or 0
             if self.spec.fullscreen and screen >= len(screens):
@@ -156,6 +170,8 @@ class LiveWindow:
                                     vsync=1 if self.want_vsync else 0)
             # pygame warns (and goes on without it) where the driver offers no vsync.
             accepted = self.want_vsync and not any("vsync" in str(w.message) for w in caught)
+            if self._xlink is not None:
+                self._xlink.window = int(pg.display.get_wm_info().get("window", 0))
             pg.display.set_caption(self.title)
             pg.mouse.set_visible(not self.spec.fullscreen)
             import moderngl
@@ -221,7 +237,13 @@ class LiveWindow:
         error = self.ctx.error
         if error != "GL_NO_ERROR":
             raise WindowLost(f"{self.spec.label}: OpenGL error {error} (context lost?)")
+        self._check_x()         # a swap over a broken X connection may never return
         self.pg.display.flip()
+
+    def _check_x(self) -> None:
+        if self._xlink is not None and not self._xlink.alive():
+            raise WindowLost(f"{self.spec.label}: the X server went away "
+                             f"(display {os.environ.get('DISPLAY', '')})")
 
     def picture_rect(self, image_px: tuple[int, int]) -> tuple[int, int, int, int]:
         """Where the picture goes (x, y from the window's bottom left, w, h; px): centred,
@@ -263,6 +285,7 @@ class LiveWindow:
         if pg is None or self.ctx is None:
             raise WindowLost(f"{self.spec.label}: the window is closed")
         keys: list[str] = []
+        self._check_x()
         try:
             for ev in pg.event.get():
                 if ev.type == pg.QUIT or getattr(pg, "WINDOWCLOSE", None) == ev.type:
@@ -271,6 +294,7 @@ class LiveWindow:
                     keys.append(pg.key.name(ev.key))
         except pg.error as exc:
             raise WindowLost(f"{self.spec.label}: {exc}") from None
+        self._check_x()         # reading the events is where libX11 sees the server gone
         return keys
 
     def grab_screen(self, path: str) -> None:
@@ -286,8 +310,13 @@ class LiveWindow:
         """Close the window and its GL context. Safe to call twice."""
         self.ctx = None
         self._blit = self._bind = None
+        link, self._xlink = self._xlink, None
+        if link is not None:
+            link.before_close()
         if self.pg is not None:
             try:
                 self.pg.display.quit()
             except Exception:  # noqa: BLE001 - the display may be gone already
                 pass
+        if link is not None:
+            link.after_close()

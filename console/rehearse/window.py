@@ -184,6 +184,7 @@ class RehearsalWindow(LiveWindow):
             events = pg.event.get()
         except pg.error as exc:
             raise WindowLost(f"{self.spec.label}: {exc}") from None
+        self._check_x()         # the X server went away (console.output.xlink)
         out = self.inputs
         for ev in events:
             if ev.type == pg.QUIT:

@@ -26,23 +26,41 @@ def need(ok: bool, why: str) -> None:
     pytest.skip(why)
 
 
-@contextmanager
-def xvfb(width_px: int, height_px: int) -> Iterator[str]:
-    """An Xvfb server with one screen of the given size; yields its display name (":N")."""
+def start_xvfb(width_px: int, height_px: int, number: int | None = None) -> tuple[subprocess.Popen, str]:
+    """An Xvfb server with one screen of the given size on display ``:number`` (None: the
+    first free one), ready to take clients; returns the process and its display name (":N")."""
     binary = shutil.which("Xvfb")
     need(binary is not None, "Xvfb is not installed (apt-get install xvfb, or ./dev setup)")
     read_fd, write_fd = os.pipe()
-    proc = subprocess.Popen([binary, "-displayfd", str(write_fd), "-screen", "0",
+    where = [] if number is None else [f":{number}"]
+    proc = subprocess.Popen([binary, *where, "-displayfd", str(write_fd), "-screen", "0",
                              f"{width_px}x{height_px}x24", "-nolisten", "tcp"],
                             pass_fds=(write_fd,), stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
     os.close(write_fd)
     with os.fdopen(read_fd) as pipe:
-        number = pipe.readline().strip()
-    if not number:
+        got = pipe.readline().strip()     # written once the server takes clients
+    if not got:
         proc.kill()
         raise RuntimeError(f"Xvfb did not start: {proc.stderr.read().decode(errors='replace')}")
+    return proc, f":{got}"
+
+
+def quiet_display_number() -> int:
+    """A display number that no X server holds and that other tests' servers (which take the
+    first free number) will not take while this one is down: 100 and up."""
+    for offset in range(400):
+        number = 100 + (os.getpid() + offset) % 400
+        if not os.path.exists(f"/tmp/.X11-unix/X{number}") and not os.path.exists(f"/tmp/.X{number}-lock"):
+            return number
+    raise RuntimeError("no free X display number in :100 to :499")
+
+
+@contextmanager
+def xvfb(width_px: int, height_px: int) -> Iterator[str]:
+    """An Xvfb server with one screen of the given size; yields its display name (":N")."""
+    proc, display = start_xvfb(width_px, height_px)
     try:
-        yield f":{number}"
+        yield display
     finally:
         proc.terminate()
         proc.wait(timeout=10)
