@@ -175,13 +175,16 @@ class XLink:
         self._xlib = xlib
         self.displays = displays
         self.window = window
+        # Each Display's xcb connection, fixed for its life: one ctypes call per Display on
+        # each poll and swap (xcb_connection_has_error), not two.
+        self._connections = [xlib.xcb_of(display) for display in displays]
 
     def alive(self) -> bool:
         """False once any of the window's connections broke (the server went away)."""
         xlib = self._xlib
         alive = True
-        for display in self.displays:
-            if display not in xlib.broken and xlib.has_error(xlib.xcb_of(display)):
+        for display, connection in zip(self.displays, self._connections):
+            if display not in xlib.broken and xlib.has_error(connection):
                 # Found by xcb first (Mesa writes to the server through xcb): libX11 is made to
                 # see it now, in a call that makes no request (it reads), through the handlers.
                 xlib.x11.XPending(display)
@@ -206,7 +209,7 @@ class XLink:
         """SDL closed the connections: their pointers may be reused by new ones."""
         for display in self.displays:
             self._xlib.forget(display)
-        self.displays = []
+        self.displays, self._connections = [], []
 
 
 @contextmanager
