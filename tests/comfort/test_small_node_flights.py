@@ -80,7 +80,7 @@ def test_a_view_passing_near_the_pole_over_the_moon_does_not_spin_the_image(scen
     prof = load_profile("hmd")
     seg = path.segments[0]
     assert not seg.comfort.get("capped", False)
-    assert seg.duration_s / seg.thesis_duration_s < 4.0     # measured 3.18
+    assert seg.duration_s / seg.thesis_duration_s < 4.0     # measured 3.16
     q = path.quality()
     assert 0.0 < q["max_spin_deg_s"] <= prof.max_spin_deg_s
     assert q["max_angular_speed_deg_s"] <= prof.max_angular_speed_deg_s
@@ -120,3 +120,21 @@ def test_an_end_view_near_the_pole_turns_to_it_over_a_longer_arrival(scene):
     assert seg.geometry.orientation.arrive == 0.3
     assert seg.duration_s / seg.thesis_duration_s < 4.0     # measured 2.69
     assert path.quality()["max_spin_deg_s"] <= load_profile("hmd").max_spin_deg_s
+
+
+def test_leaving_a_probe_on_its_far_side_from_the_target_does_not_pass_through_it(scene):
+    # A 4.7 m probe 18 km over Phobos, the camera 4.4 m off its surface on the side away from
+    # Phobos, to Phobos's default view (bench seed 14, after Phobos was put at its place): the
+    # probe is not tiny against the 8.8 km flight, so it was one cubic piece from the radial
+    # handle, which bent back through the probe (0.92 m inside; its size changing at 68 per s for
+    # 0.6 allowed, capped at 6 x). A radial end facing away from the chord now gets the graded
+    # construction as a second candidate.
+    case = Case("Phobos", 1.5809586, (-0.0169121, 0.385513, -0.922547), 4.70165,
+                (0.588358, -0.359149, 0.724463), 9.13421, "Phobos", "dome-omnidirectional")
+    sc, problems, path = flown(scene, case)
+    assert problems == []
+    t = np.linspace(0.0, path.duration, int(path.duration * 600.0) + 1)
+    gap = np.linalg.norm(path.sample(t).position - sc.position("Probe"), axis=1) - case.probe_radius_m
+    assert gap.min() > 0.0                      # measured 2.2 m
+    seg = path.segments[0]
+    assert seg.duration_s / seg.thesis_duration_s < 4.0     # measured 3.03

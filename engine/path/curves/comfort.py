@@ -38,7 +38,7 @@ from domepilot.engine.path.bezier import END, START, TaggedPoints, bernstein
 from domepilot.engine.path.certify import Violation, ends_inside, required_clearance_m, spline_check
 from domepilot.engine.path.curves.base import Curve, CurveContext, CurveGeometry, register_curve
 from domepilot.engine.path.orientation import ComfortOrientation, OrientationModel, SplineOrientation
-from domepilot.engine.path.waypoints import PROXIMITY_FACTOR
+from domepilot.engine.path.waypoints import PROXIMITY_FACTOR, Waypoint
 from domepilot.engine.spatial import RelevantIndex
 
 # A knot: (frame tag, offset m, local scale m, is a waypoint to pass exactly).
@@ -308,16 +308,36 @@ class Comfort(Curve):
 
 def has_small_radial_end(ctx: CurveContext) -> bool:
     """Whether a single flight (no waypoints) leaves or arrives radially at a node tiny against
-    the flight (local scale under ``RADIAL_GRADING_RATIO`` of the distance): then the
-    ``graded_small_ends`` variant differs from the plain construction."""
+    the flight (local scale under ``RADIAL_GRADING_RATIO`` of the distance), or radially on the
+    side of its node that faces away from the other end: then the ``graded_small_ends`` variant
+    differs from the plain construction.
+
+    The second case, at a node that is not a collision body (a spacecraft, a probe, a surface
+    site: no clearance check sees it): one cubic piece from a radial handle a node's size long to
+    a chord the other way bends back through the node (a 4.7 m probe 18 km over Phobos, the camera
+    on its far side from Phobos, flew to Phobos's default view: the camera passed 0.92 m inside
+    the probe, its size changing at 68 per s for 0.6 allowed; the graded leave: 3.03 x the
+    default duration).
+    """
     if ctx.waypoints:
         return False
-    reach = float(np.linalg.norm(ctx.end.position_m - ctx.start.position_m))
-    for wp in (ctx.start, ctx.end):
+    chord = ctx.end.position_m - ctx.start.position_m
+    reach = float(np.linalg.norm(chord))
+    for wp, outward in ((ctx.start, 1.0), (ctx.end, -1.0)):
         off = float(np.linalg.norm(wp.offset_m))
-        if 0.0 < off < RADIAL_FACTOR * wp.node_radius_m and max(off, wp.node_radius_m) < RADIAL_GRADING_RATIO * reach:
+        if not 0.0 < off < RADIAL_FACTOR * wp.node_radius_m:
+            continue
+        if max(off, wp.node_radius_m) < RADIAL_GRADING_RATIO * reach:
+            return True
+        if outward * float(np.dot(wp.offset_m, chord)) < 0.0 and not _is_body(ctx.relevant, wp):
             return True
     return False
+
+
+def _is_body(idx: RelevantIndex, wp: Waypoint) -> bool:
+    """Whether the node of ``wp`` is one of the collision bodies of ``idx``."""
+    near = idx.near_point(wp.node_position_m, 0.0) if len(idx) else np.empty(0, dtype=int)
+    return any(idx.nodes[int(i)].id == wp.node_id for i in near)
 
 
 def _radial_run_m(idx: RelevantIndex, point_m: np.ndarray) -> float:
