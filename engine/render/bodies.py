@@ -16,7 +16,7 @@ from typing import Any
 
 import numpy as np
 
-from domepilot.engine.render.programs import program, set_uniform
+from domepilot.engine.render.programs import program
 from domepilot.engine.render.view import SURFACES, BodyView
 
 FULLSCREEN_DEG = 40.0
@@ -74,17 +74,50 @@ def body_instances(bodies: Sequence[BodyView], camera_m: np.ndarray, sun_m: np.n
     return pack(small, _BODY_FLOATS), pack(large, _BODY_FLOATS), pack(rings, _RING_FLOATS), textured
 
 
-class BodyLayer:
-    """GL side of the bodies: programs, the unit quad and per-frame instance buffers."""
+# The body program's variant per surface code (shaders/body.frag): sun and star share one.
+_VARIANTS = {0.0: "SURFACE_EMISSIVE", 1.0: "SURFACE_EMISSIVE", 2.0: "SURFACE_EARTH",
+             3.0: "SURFACE_GAS", 4.0: "SURFACE_ICE"}
+_SURFACE_COLUMN = 12            # i_surface in a body row (after centre, shape, sun, colour)
+_BODY_NAMES = ["i_center", "i_shape", "i_sun", "i_color", "i_surface", "i_rot0", "i_rot1", "i_rot2"]
+_BODY_LAYOUT = "3f 3f 3f 3f 1f 3f 3f 3f"
 
-    def __init__(self, ctx: Any, quad: Any) -> None:
+
+def surface_variant(code: float) -> str:
+    """The body program's define for a surface code (SURFACE_CODES; unknown codes are rocky)."""
+    return _VARIANTS.get(float(code), "SURFACE_ROCKY")
+
+
+class BodyLayer:
+    """GL side of the bodies: programs, the unit quad and per-frame instance buffers.
+
+    One body program per surface (and per surface with maps), made when a frame first has such
+    a body: a software rasteriser runs every branch of one shared program for every pixel.
+    ``configure(program)`` sets a new program's constant uniforms (the renderer's depth range).
+    """
+
+    def __init__(self, ctx: Any, quad: Any, configure: Callable[[Any], None] | None = None) -> None:
         self.ctx = ctx
-        self.prog = program(ctx, "body.vert", "body.frag",
-                            frag_includes=("common.glsl", "noise.glsl"))
         self.ring_prog = program(ctx, "ring.vert", "ring.frag")
         self.quad = quad
+        self._configure = configure
+        self._progs: dict[tuple[str, bool], Any] = {}
         self._buffers: dict[str, Any] = {}
         self._vaos: dict[str, tuple[Any, int]] = {}
+        self._groups: list[tuple[Any, Any, int, int]] = []     # program, vao, instances, fullscreen
+        self.textured: list[tuple[str, Any, Any, bool]] = []
+        self.n_rings = 0
+
+    def program_for(self, variant: str, textured: bool = False) -> Any:
+        """The body program of a surface variant (``surface_variant``), with maps or without."""
+        key = (variant, textured)
+        prog = self._progs.get(key)
+        if prog is None:
+            prog = program(self.ctx, "body.vert", "body.frag", frag_includes=("common.glsl", "noise.glsl"),
+                           defines=(variant, "TEXTURED") if textured else (variant,))
+            if self._configure is not None:
+                self._configure(prog)
+            self._progs[key] = prog
+        return prog
 
     def _vao(self, key: str, prog: Any, data: np.ndarray, layout: str, names: list[str]) -> Any:
         buf = self._buffers.get(key)
@@ -96,29 +129,39 @@ class BodyLayer:
             self._buffers[key] = buf
         buf.write(data.tobytes())
         if key not in self._vaos:
+            # A variant may not read every attribute (the Earth's colours are its own): skipped.
             vao = self.ctx.vertex_array(prog, [(self.quad, "2f", "in_corner"),
-                                               (buf, layout + " /i", *names)])
+                                               (buf, layout + " /i", *names)], skip_errors=True)
             self._vaos[key] = (vao, 0)
         return self._vaos[key][0]
 
     def upload(self, small: np.ndarray, large: np.ndarray, rings: np.ndarray) -> None:
-        names = ["i_center", "i_shape", "i_sun", "i_color", "i_surface", "i_rot0", "i_rot1", "i_rot2"]
-        layout = "3f 3f 3f 3f 1f 3f 3f 3f"
         self.n_small, self.n_large, self.n_rings = len(small), len(large), len(rings)
         self.large = large
-        if self.n_small:
-            self.small_vao = self._vao("small", self.prog, small, layout, names)
-        if self.n_large:
-            self.large_vao = self._vao("large", self.prog, large, layout, names)
+        self._groups = []
+        for name, rows, fullscreen in (("small", small, 0), ("large", large, 1)):
+            # Runs of rows with the same variant, drawn in the rows' order: where two bodies
+            # meet at the same depth the first drawn stays in front, as in one draw of them all.
+            variants = [surface_variant(c) for c in rows[:, _SURFACE_COLUMN]]
+            start = 0
+            for end in range(1, len(rows) + 1):
+                if end == len(rows) or variants[end] != variants[start]:
+                    prog = self.program_for(variants[start])
+                    vao = self._vao(f"{name}:{start}:{variants[start]}", prog, rows[start:end],
+                                    _BODY_LAYOUT, _BODY_NAMES)
+                    self._groups.append((prog, vao, end - start, fullscreen))
+                    start = end
         if self.n_rings:
             self.ring_vao = self._vao("rings", self.ring_prog, rings, "3f 3f 4f 3f 3f",
                                       ["i_center", "i_normal", "i_radii", "i_sun", "i_color"])
 
     def upload_textured(self, rows: list[tuple[str, np.ndarray, bool]]) -> None:
         """Bodies with surface maps: one instance buffer each (drawn with their textures bound)."""
-        names = ["i_center", "i_shape", "i_sun", "i_color", "i_surface", "i_rot0", "i_rot1", "i_rot2"]
-        self.textured = [(body_id, self._vao(f"map:{body_id}", self.prog, row, "3f 3f 3f 3f 1f 3f 3f 3f", names), full)
-                         for body_id, row, full in rows]
+        self.textured = []
+        for body_id, row, full in rows:
+            prog = self.program_for(surface_variant(row[0, _SURFACE_COLUMN]), textured=True)
+            self.textured.append((body_id, prog, self._vao(f"map:{body_id}", prog, row, _BODY_LAYOUT,
+                                                           _BODY_NAMES), full))
 
     def draw_bodies(self, bind_maps: Callable[[Any, str], None] | None = None) -> None:
         """Draw the bodies; ``bind_maps(program, body_id)`` binds a mapped body's textures and
@@ -126,17 +169,13 @@ class BodyLayer:
         import moderngl
 
         if bind_maps is not None:
-            for body_id, vao, full in getattr(self, "textured", ()):
-                bind_maps(self.prog, body_id)
-                self.prog["u_fullscreen"].value = int(full)
+            for body_id, prog, vao, full in self.textured:
+                bind_maps(prog, body_id)
+                prog["u_fullscreen"].value = int(full)
                 vao.render(moderngl.TRIANGLE_STRIP, vertices=4, instances=1)
-            set_uniform(self.prog, "u_textured", 0)
-        if self.n_small:
-            self.prog["u_fullscreen"].value = 0
-            self.small_vao.render(moderngl.TRIANGLE_STRIP, vertices=4, instances=self.n_small)
-        if self.n_large:
-            self.prog["u_fullscreen"].value = 1
-            self.large_vao.render(moderngl.TRIANGLE_STRIP, vertices=4, instances=self.n_large)
+        for prog, vao, instances, fullscreen in self._groups:
+            prog["u_fullscreen"].value = fullscreen
+            vao.render(moderngl.TRIANGLE_STRIP, vertices=4, instances=instances)
 
     def draw_rings(self) -> None:
         import moderngl
@@ -145,14 +184,17 @@ class BodyLayer:
             self.ring_vao.render(moderngl.TRIANGLE_STRIP, vertices=4, instances=self.n_rings)
 
     def programs(self) -> list[Any]:
-        return [self.prog, self.ring_prog]
+        """Every program made so far (the body variants and the rings')."""
+        return [*self._progs.values(), self.ring_prog]
 
     def release(self) -> None:
         for vao, _ in self._vaos.values():
             vao.release()
         for buf in self._buffers.values():
             buf.release()
-        self.prog.release()
+        for prog in self._progs.values():
+            prog.release()
+        self._progs.clear()
         self.ring_prog.release()
         self._vaos.clear()
         self._buffers.clear()

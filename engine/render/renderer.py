@@ -109,7 +109,7 @@ class Renderer:
         ctx = self.ctx
         ctx.enable(moderngl.PROGRAM_POINT_SIZE)
         self._quad = ctx.buffer(np.array([-1, -1, 1, -1, -1, 1, 1, 1], dtype=np.float32).tobytes())
-        self._bodies = BodyLayer(ctx, self._quad)
+        self._bodies = BodyLayer(ctx, self._quad, configure=self._configure_scene_program)
         self._stars = PointLayer(ctx, ring=False)
         self._markers = PointLayer(ctx, ring=True)
         self._lines = LineLayer(ctx)
@@ -119,11 +119,11 @@ class Renderer:
         self._maps = MapTextures(ctx, s.maps_dir)
         # Stars in 3D: rows follow the camera (recomputed only when it has moved enough).
         self._star_rows = StarRows(s.star_mag_limit, s.star_brightness, STAR_LOG2_DIST)
-        self._scene_programs = [*self._bodies.programs(), self._stars.prog, self._markers.prog,
-                                self._lines.prog, self._sprites.prog, self._galaxies.prog]
-        for prog in self._scene_programs:
-            set_uniform(prog, "u_log2_near", LOG2_NEAR)    # unused (dropped) where depth is fixed
-            set_uniform(prog, "u_inv_log2_range", 1.0 / (LOG2_FAR - LOG2_NEAR))
+        # The bodies' programs are made as bodies need them (BodyLayer.programs).
+        self._layer_programs = [self._stars.prog, self._markers.prog, self._lines.prog,
+                                self._sprites.prog, self._galaxies.prog]
+        for prog in [*self._bodies.programs(), *self._layer_programs]:
+            self._configure_scene_program(prog)
         width, height = s.output_size
         self._out_fbo = ctx.framebuffer(
             color_attachments=[ctx.renderbuffer((width, height), 4)],
@@ -167,6 +167,11 @@ class Renderer:
             else:
                 self._final, self._final_vao = self._final_program(q, (mode,))
         self._ready = True
+
+    @staticmethod
+    def _configure_scene_program(prog: Any) -> None:
+        set_uniform(prog, "u_log2_near", LOG2_NEAR)    # unused (dropped) where depth is fixed
+        set_uniform(prog, "u_inv_log2_range", 1.0 / (LOG2_FAR - LOG2_NEAR))
 
     def _use_table(self) -> bool:
         if self._direction_table is not None:
@@ -366,7 +371,7 @@ class Renderer:
 
         ctx = self.ctx
         m = _mat3(world_to_eye)
-        for prog in self._scene_programs:
+        for prog in (*self._bodies.programs(), *self._layer_programs):
             prog["u_world_to_eye"].value = m
             prog["u_focal"].value = (float(focal[0]), float(focal[1]))
         fbo.use()

@@ -1,3 +1,8 @@
+// One program per surface (engine/render/bodies.py, BodyLayer): SURFACE_EMISSIVE (sun, star),
+// SURFACE_EARTH, SURFACE_GAS, SURFACE_ICE or SURFACE_ROCKY is defined at compile time, and
+// TEXTURED for a body with surface maps. A software rasteriser (llvmpipe) runs every side of a
+// branch for every pixel: one program for all of them ran every surface's noise and the map
+// lookups for each pixel of every body.
 in vec3 v_ray;
 flat in vec3 v_center;
 flat in vec3 v_shape;
@@ -32,7 +37,8 @@ vec4 sample_map(sampler2D tex, vec3 nb) {
 vec3 albedo(vec3 nb, out float night_glow) {
     night_glow = 0.0;
     float lat = asin(clamp(nb.z, -1.0, 1.0));
-    if (v_surface < 2.5) {                       // Earth: oceans, continents, ice caps, clouds
+#if defined(SURFACE_EARTH)
+    {                                            // Earth: oceans, continents, ice caps, clouds
         float land = fbm(nb * 1.7 + vec3(3.1, 0.4, 7.7), 5);
         float veg = fbm(nb * 5.0, 3);
         vec3 ocean = vec3(0.03, 0.10, 0.32) + 0.05 * veg;
@@ -47,7 +53,8 @@ vec3 albedo(vec3 nb, out float night_glow) {
         night_glow = is_land ? 0.4 * smoothstep(0.66, 0.8, fbm(nb * 40.0, 2)) * (1.0 - cloud) : 0.0;
         return c;
     }
-    if (v_surface < 3.5) {                       // gas giant: latitude bands with turbulence
+#elif defined(SURFACE_GAS)
+    {                                            // gas giant: latitude bands with turbulence
         float turb = fbm(nb * vec3(6.0, 6.0, 2.0), 4);
         float band = 0.5 + 0.5 * sin(lat * 19.0 + turb * 3.0);
         float fine = 0.5 + 0.5 * sin(lat * 57.0 + turb * 5.0);
@@ -55,13 +62,16 @@ vec3 albedo(vec3 nb, out float night_glow) {
         vec3 dark = v_color * vec3(0.78, 0.62, 0.48);
         return clamp(mix(dark, light, 0.7 * band + 0.3 * fine), 0.0, 1.0);
     }
-    if (v_surface < 4.5) {                       // ice giant: faint bands
+#elif defined(SURFACE_ICE)
+    {                                            // ice giant: faint bands
         float band = 0.5 + 0.5 * sin(lat * 9.0 + fbm(nb * 3.0, 3) * 1.5);
         return v_color * (0.9 + 0.12 * band);
     }
+#else
     float n = fbm(nb * 4.0, 5);                  // rocky: mottled plains and highlands
     float m = fbm(nb * 16.0, 3);
     return clamp(v_color * (0.55 + 0.75 * n + 0.25 * (m - 0.5)), 0.0, 1.0);
+#endif
 }
 
 void main() {
@@ -76,16 +86,19 @@ void main() {
     vec3 n = (-p - s * d) / k;                   // outward normal, world axes
     gl_FragDepth = log_depth(log2(max(t, 1e-30)) + v_shape.z);
     vec3 nb = v_world_to_body * n;
-    if (v_surface < 1.5) {                       // sun / star: emissive with limb darkening
+#if defined(SURFACE_EMISSIVE)
+    {                                            // sun / star: emissive with limb darkening
         float mu = clamp(dot(n, -d), 0.0, 1.0);
         float limb = 1.0 - 0.55 * (1.0 - pow(mu, 0.6));
         float gran = v_surface < 0.5 ? 0.93 + 0.07 * fbm(nb * 40.0, 2) : 1.0;
         f_color = vec4(min(v_color * 1.1 * limb * gran, vec3(1.0)), 1.0);
         return;
     }
+#else
     float night_glow;
     vec3 a = albedo(nb, night_glow);
     vec3 night = vec3(1.0, 0.7, 0.35) * night_glow;
+#if defined(TEXTURED)
     if (u_textured == 1) {
         a = sample_map(u_day, nb).rgb;
         if (u_has_clouds == 1) {
@@ -96,9 +109,11 @@ void main() {
         night = u_has_night == 1 ? sample_map(u_night, nb).rgb * 0.6 : vec3(0.0);
         if (u_has_clouds == 1) night *= 1.0 - sample_map(u_clouds, nb).r;
     }
+#endif
     float cos_sun = dot(n, v_sun);
     float lit = max(cos_sun, 0.0) * smoothstep(-0.02, 0.08, cos_sun);
     vec3 c = a * (1.05 * lit + 0.012);
     c += night * smoothstep(0.05, -0.15, cos_sun);
     f_color = vec4(min(c, vec3(1.0)), 1.0);
+#endif
 }
