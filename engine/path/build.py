@@ -231,7 +231,7 @@ def create_path(spec: Any, scene: Scene, start: Any = None, profile: Any = "moni
     return path
 
 
-COMFORT_MARGIN = 1.03          # solved durations keep 3 % below each limit (sampling differs)
+COMFORT_MARGIN = 1.03          # solved durations keep 3 % below each limit
 MAX_DURATION_FACTOR = 6.0      # a solved duration never exceeds this x the profile's default duration
                                # (4 until 2026-12-22: flights from probes a few metres across next to a
                                # planet need more, a probe over Mercury -> JWST 5.2 x;
@@ -304,33 +304,51 @@ def _variant_rank(seg: Segment, prof: Profile, solved: bool) -> tuple[bool, floa
     unclear = not _is_clear(seg.geometry)
     if solved:
         return unclear, float(seg.comfort.get("needed_duration_s", seg.duration_s))
-    figures = comfort_figures(seg, prof, max(SOLVE_SAMPLES, int(np.ceil(seg.duration_s * REPORT_FPS)) + 1))
+    figures = judged_figures(seg, prof)
     ratios = [figures[key] / float(getattr(prof, field)) for key, (field, _) in LIMITS.items()
               if float(getattr(prof, field)) > 0.0]
     return unclear, max(ratios, default=0.0)
+
+
+SOLVE_PASSES = 6               # lengthenings at most; each new duration is judged again
+
+
+def judged_figures(seg: Segment, prof: Profile) -> dict[str, float]:
+    """The figures the solver judges ``seg`` by at its current duration: the largest of its dense
+    sampling (at least :data:`SOLVE_SAMPLES` instants, 60 fps on long flights) and of the
+    sampling the report and ``plan``/``check`` print (``REPORT_FPS``, at least
+    ``quality.MIN_SAMPLES`` instants). A peak narrower than the samples (a kink in the view's
+    turn) reads differently on the two: the report's figure must meet the limits too."""
+    from domepilot.engine.path.quality import MIN_SAMPLES  # here: cycle, quality imports this module
+
+    dense_n = max(SOLVE_SAMPLES, int(np.ceil(seg.duration_s * REPORT_FPS)) + 1)
+    report_n = max(int(np.ceil(seg.duration_s * REPORT_FPS)) + 1, MIN_SAMPLES)
+    figures = comfort_figures(seg, prof, dense_n)
+    if report_n != dense_n:
+        report = comfort_figures(seg, prof, report_n)
+        figures = {key: max(value, report[key]) for key, value in figures.items()}
+    return figures
 
 
 def solve_comfort_duration(seg: Segment, prof: Profile) -> None:
     """Lengthen ``seg``'s default duration to the shortest one that meets the profile's limits."""
     default_t = seg.duration_s
     cap = MAX_DURATION_FACTOR * seg.thesis_duration_s
-    # Sampled as densely as the report samples (60 fps at the new duration): narrow peaks near
-    # surface sites only show at that density. Each pass can only lengthen the duration.
+    # Sampled as densely as the report samples and more (judged_figures): narrow peaks near
+    # surface sites only show densely, and the report's own samples must meet the limits. A
+    # sampled figure scales with the duration only roughly (the samples fall elsewhere on a
+    # narrow peak), so every lengthening is judged again; the last one too, so that a duration
+    # is called capped only when the limits are still broken there.
     needed, met = default_t, False
-    # Three lengthenings at most; the last one is checked too when it reached the cap, so that the
-    # report calls a duration capped only when the limits are still broken there.
-    for k in range(4):
+    for k in range(SOLVE_PASSES + 1):
         T = seg.duration_s
-        if k == 3 and T < cap:
-            break
-        n = max(SOLVE_SAMPLES, int(np.ceil(T * REPORT_FPS)) + 1)
-        need = [v["shortest_duration_s"] for v in comfort_violations(comfort_figures(seg, prof, n), T, prof)
+        need = [v["shortest_duration_s"] for v in comfort_violations(judged_figures(seg, prof), T, prof)
                 if v["shortest_duration_s"] is not None]
         if not need:
             needed, met = T, True
             break
         needed = max(need) * COMFORT_MARGIN
-        if T >= cap or k == 3:
+        if T >= cap or k == SOLVE_PASSES:
             break
         seg.set_duration(min(needed, cap))
     if seg.duration_s != default_t:
