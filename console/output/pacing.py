@@ -4,7 +4,8 @@ Frames are due on a grid of slots ``start + k / fps`` of the wall clock (monoton
 drawing, :meth:`LivePacer.next_instant` picks the first slot the frame can still make (one
 frame's measured render time ahead), and the runner is ticked for that instant, so the show
 clock follows the wall clock. When the machine falls behind, the slots it cannot make are
-skipped: frames are dropped, never time. A frame shown more than ``late_tolerance_s`` after
+skipped: frames are dropped, never time. With vsync the frame then waits for the slot after;
+without, it is drawn for the instant it will be ready and shown then (off the grid). A frame shown more than ``late_tolerance_s`` after
 its slot is late. Drops and late frames are counted and logged as ``frames`` events (at most
 one per ``report_every_s``) with how late the worst one was. Without vsync the present (the
 swap) is started its measured duration before the instant; ``quality`` (a
@@ -60,6 +61,7 @@ class LivePacer:
         self._slot = -1                 # the slot of the frame being made
         self._skipped = 0               # slots skipped before it
         self._work_s = 0.0              # estimated time from next_instant() to frame ready
+        self._work_spread_s = 0.0       # its mean deviation (same moving average)
         self._present_s = 0.0           # estimated time the present (swap) takes, without vsync
         self._ready_at_s: float | None = None
         self._waited_at_s: float | None = None
@@ -75,8 +77,18 @@ class LivePacer:
         """The instant (clock s) the next frame will be shown at: the next slot it can make."""
         now = self.clock()
         self._picked_at_s = now
-        earliest = now + self._work_s + (0.0 if self.vsync else self._present_s)
+        # The mean work and twice its spread: a frame that varies is still ready in time.
+        earliest = (now + self._work_s + 2.0 * self._work_spread_s
+                    + (0.0 if self.vsync else self._present_s))
         slot = max(self._slot + 1, math.ceil((earliest - self.start_s) / self.dt_s - 1e-9))
+        instant = self.instant(slot)
+        if not self.vsync and self._slot >= 0 and slot > self._slot + 1:
+            # Without vsync no refresh holds the frame back: one that cannot make the next slot
+            # is drawn for the instant it will be ready and shown then, not a whole slot later
+            # (a 40 ms frame at 30 fps is shown every 40 ms, not every 66.7 ms); it stands for
+            # the last slot before that instant, and the slots passed before it are dropped.
+            instant = earliest
+            slot = max(self._slot + 1, math.floor((earliest - self.start_s) / self.dt_s + 1e-9))
         skipped = slot - self._slot - 1
         self._skipped = 0
         if skipped > 0 and self._slot >= 0:
@@ -84,7 +96,7 @@ class LivePacer:
             self._report["dropped"] += skipped
             self._skipped = skipped
         self._slot = slot
-        return self.instant(slot)
+        return instant
 
     def wait_until(self, instant_s: float) -> None:
         """Sleep until the frame for ``instant_s`` is to be presented: with vsync half a frame
@@ -111,6 +123,8 @@ class LivePacer:
             self.quality.frame(now, late_s > self.late_tolerance_s, self._skipped, cost + present)
         if self.stats.shown > 0:
             first = self.stats.shown == 1
+            if not first:
+                self._work_spread_s = 0.7 * self._work_spread_s + 0.3 * abs(cost - self._work_s)
             self._work_s = cost if first else 0.7 * self._work_s + 0.3 * cost
             # Capped at half a frame: a stall in one swap must not make the next frames early.
             present = min(present, 0.5 * self.dt_s)

@@ -147,13 +147,31 @@ def test_pacer_starts_the_present_early_by_its_measured_duration_without_vsync()
 
 
 def test_pacer_drops_frames_not_time_when_the_machine_is_slow():
+    # With vsync, 50 ms a frame at 30 fps: every second slot is skipped once the estimate has
+    # it, and each frame waits for its slot on the grid (15 fps).
+    clock = FakeClock()
+    synced = LivePacer(30.0, clock=clock, sleep=clock.sleep, vsync=True)
+    instants = []
+    for _ in range(60):
+        instant = synced.next_instant()
+        clock.now += 0.05
+        synced.wait_until(instant)
+        clock.now = max(clock.now, instant)       # the swap waits for the display's refresh
+        synced.shown(instant)
+        instants.append(instant)
+    for a, b in zip(instants[5:], instants[6:]):
+        assert abs((b - a) - 2 / 30) < 1e-9
+    assert synced.stats.dropped >= 25 and synced.stats.late <= 3
+    # Without, each frame is drawn for the instant it is ready and shown then: every 50 ms
+    # (20 fps), one slot in three dropped.
     clock, log = FakeClock(), Log()
     pacer = LivePacer(30.0, clock=clock, sleep=clock.sleep, events=log)
-    # 50 ms a frame at 30 fps: every second slot is skipped once the estimate has it.
     instants = _run(pacer, clock, [0.05] * 60)
-    assert pacer.stats.dropped >= 25
     for a, b in zip(instants[5:], instants[6:]):
-        assert abs((b - a) - 2 / 30) < 1e-9       # each frame is for a slot on the grid
+        assert abs((b - a) - 0.05) < 1e-6
+    assert abs(pacer.stats.fps - 20.0) < 0.5
+    spanned = round((instants[-1] - instants[0]) * 30)
+    assert spanned - 60 <= pacer.stats.dropped <= spanned - 59 + 1
     assert pacer.stats.late <= 3                   # the first frames, before the estimate settled
     # The frame shown last is for (about) the instant it was shown at: time was not lost.
     assert clock.now - instants[-1] < 1 / 30
