@@ -2,8 +2,12 @@
 
 from __future__ import annotations
 
+import os
 import platform
+import shutil
 import statistics
+import subprocess
+import sys
 import time
 from collections.abc import Callable
 
@@ -38,3 +42,18 @@ def fmt_s(seconds: float) -> str:
     if seconds < 1:
         return f"{seconds * 1e3:8.2f} ms"
     return f"{seconds:8.2f} s "
+
+
+def start_xvfb(size_px: int, program: str) -> tuple[subprocess.Popen[bytes], str]:
+    """An Xvfb server with one square screen of ``size_px`` on the first free display; returns
+    the process and its display name (":N"). Exits naming ``program`` where Xvfb is missing."""
+    binary = shutil.which("Xvfb")
+    if binary is None:
+        sys.exit(f"{program}: no Xvfb (apt-get install xvfb)")
+    read_fd, write_fd = os.pipe()
+    proc = subprocess.Popen([binary, "-displayfd", str(write_fd), "-screen", "0",
+                             f"{size_px}x{size_px}x24", "-nolisten", "tcp"], pass_fds=(write_fd,),
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    os.close(write_fd)
+    with os.fdopen(read_fd) as pipe:
+        return proc, f":{pipe.readline().strip()}"

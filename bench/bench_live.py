@@ -23,9 +23,7 @@ from __future__ import annotations
 
 import argparse
 import os
-import shutil
 import statistics
-import subprocess
 import sys
 import tempfile
 import time
@@ -33,20 +31,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from bench._util import machine  # noqa: E402
-
-
-def _xvfb(size_px: int) -> tuple[subprocess.Popen, str]:
-    binary = shutil.which("Xvfb")
-    if binary is None:
-        sys.exit("bench_live: no $DISPLAY and no Xvfb (apt-get install xvfb)")
-    read_fd, write_fd = os.pipe()
-    proc = subprocess.Popen([binary, "-displayfd", str(write_fd), "-screen", "0",
-                             f"{size_px}x{size_px}x24", "-nolisten", "tcp"], pass_fds=(write_fd,),
-                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    os.close(write_fd)
-    with os.fdopen(read_fd) as pipe:
-        return proc, f":{pipe.readline().strip()}"
+from bench._util import machine, start_xvfb  # noqa: E402
 
 
 def run_size(size_px: int, seconds: float, fps: float, record: bool, adaptive: bool = False) -> dict:
@@ -123,7 +108,7 @@ def main() -> None:
         for mode in args.modes:
             server = None
             if own_display:
-                server, display = _xvfb(size)
+                server, display = start_xvfb(size, "bench_live")
                 os.environ["DISPLAY"] = display
             try:
                 r = run_size(size, args.seconds, args.fps, args.record, adaptive=mode == "adaptive")

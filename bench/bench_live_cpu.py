@@ -32,9 +32,7 @@ import cProfile
 import io
 import os
 import pstats
-import shutil
 import statistics
-import subprocess
 import sys
 import time
 from collections import defaultdict
@@ -44,22 +42,11 @@ from typing import Any
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from bench._util import machine  # noqa: E402
+from bench._util import machine, start_xvfb  # noqa: E402
 
 _TICK_S = os.sysconf("SC_CLK_TCK")
 
 
-def _xvfb(size_px: int) -> tuple[subprocess.Popen[bytes], str]:
-    binary = shutil.which("Xvfb")
-    if binary is None:
-        sys.exit("bench_live_cpu: no Xvfb (apt-get install xvfb)")
-    read_fd, write_fd = os.pipe()
-    proc = subprocess.Popen([binary, "-displayfd", str(write_fd), "-screen", "0",
-                             f"{size_px}x{size_px}x24", "-nolisten", "tcp"], pass_fds=(write_fd,),
-                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    os.close(write_fd)
-    with os.fdopen(read_fd) as pipe:
-        return proc, f":{pipe.readline().strip()}"
 
 
 def _cpu_s(stat_path: str) -> float:
@@ -244,7 +231,7 @@ def main() -> None:
     for size in args.sizes:
         stages = _Stages() if args.stages else None
         profile = cProfile.Profile() if args.profile else None
-        server, display = _xvfb(size)
+        server, display = start_xvfb(size, "bench_live_cpu")
         os.environ["DISPLAY"] = display
         os.environ["DOMEPILOT_BENCH_XSTAT"] = f"/proc/{server.pid}/stat"
         try:

@@ -19,25 +19,14 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from tests.output.xhelpers import close_top_windows, need, xvfb
+from tests.output.xhelpers import close_top_windows, dome_profile, domepilot, need, xvfb
 
 pytestmark = pytest.mark.slow
 
 SIZE_PX = 256
 SHOW = "thesis_example"
 AUTO_GO = "virtual://live?auto=standby&after_s=0"
-PROFILE = f"""description = "test dome, {SIZE_PX} px domemaster"
-projection = "fisheye"
-fov_deg = 180.0
-tilt_deg = 30.0
-size_px = {SIZE_PX}
-fps = 30
-"""
-
-
-def _domepilot(*args: str, env: dict | None = None, timeout_s: float = 240.0) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "-m", "domepilot", *args], capture_output=True, text=True,
-                          env=env, timeout=timeout_s)
+PROFILE = dome_profile(SIZE_PX, fps=30)
 
 
 @pytest.fixture(scope="module")
@@ -59,7 +48,7 @@ def profile(tmp_path_factory) -> Path:
 def rendered(profile, tmp_path_factory) -> Path:
     """`domepilot render` of the first 260 frames (PNG)."""
     out = tmp_path_factory.mktemp("render")
-    done = _domepilot("render", SHOW, "--profile", str(profile), "--out", str(out), "--frames", "0:260",
+    done = domepilot("render", SHOW, "--profile", str(profile), "--out", str(out), "--frames", "0:260",
                       "--no-progress")
     assert done.returncode == 0, done.stderr
     return out
@@ -95,10 +84,10 @@ def test_play_to_a_window_and_an_mp4_shows_what_render_draws(profile, rendered, 
     with xvfb(SIZE_PX, SIZE_PX) as display:
         env = dict(os.environ, DISPLAY=display)
         env.pop("WAYLAND_DISPLAY", None)
-        done = _domepilot("play", SHOW, "--profile", str(profile), "--controller", AUTO_GO, "--fast",
-                          "--output", "window", "--output", str(video), "--events", str(events),
-                          "--max-seconds", "3.3", *[a for n, p in shots.items() for a in ("--screenshot", f"{n}:{p}")],
-                          env=env)
+        done = domepilot("play", SHOW, "--profile", str(profile), "--controller", AUTO_GO, "--fast",
+                         "--output", "window", "--output", str(video), "--events", str(events),
+                         "--max-seconds", "3.3", *[a for n, p in shots.items() for a in ("--screenshot", f"{n}:{p}")],
+                         env=env)
     assert done.returncode == 1 and "--max-seconds" in done.stderr, done.stderr   # stopped mid-flight
     opened = [r for r in _events(events) if r["event"] == "output" and r["status"] == "opened"]
     window = next(r for r in opened if r["output"] == "window:0")
@@ -188,8 +177,8 @@ def test_a_stream_on_loopback_decodes_to_the_rendered_frames(profile, rendered, 
                                 stdout=subprocess.PIPE, stderr=subprocess.PIPE)
     try:
         time.sleep(0.5)
-        done = _domepilot("play", SHOW, "--profile", str(profile), "--controller", AUTO_GO, "--fast",
-                          "--output", f"stream:udp://127.0.0.1:{port}", "--max-seconds", "3.3")
+        done = domepilot("play", SHOW, "--profile", str(profile), "--controller", AUTO_GO, "--fast",
+                         "--output", f"stream:udp://127.0.0.1:{port}", "--max-seconds", "3.3")
         assert done.returncode == 1, done.stderr
         time.sleep(2.0)
         receiver.terminate()

@@ -22,7 +22,7 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from tests.output.xhelpers import need, quiet_display_number, start_xvfb
+from tests.output.xhelpers import dome_profile, domepilot, need, quiet_display_number, start_xvfb
 
 pytestmark = pytest.mark.slow
 
@@ -30,18 +30,7 @@ SIZE_PX = 128
 SHOW = "thesis_example"
 AUTO_GO = "virtual://live?auto=standby&after_s=0"
 # 10 fps: the whole show (80 s) is some 800 frames, cheap enough to play to its end.
-PROFILE = f"""description = "test dome, {SIZE_PX} px domemaster, 10 fps"
-projection = "fisheye"
-fov_deg = 180.0
-tilt_deg = 30.0
-size_px = {SIZE_PX}
-fps = 10
-"""
-
-
-def _domepilot(*args: str, env: dict | None = None, timeout_s: float = 300.0) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "-m", "domepilot", *args], capture_output=True, text=True,
-                          env=env, timeout=timeout_s)
+PROFILE = dome_profile(SIZE_PX, fps=10)
 
 
 @pytest.fixture(scope="module")
@@ -111,8 +100,8 @@ def _stop(proc: subprocess.Popen, number: int) -> None:
 
 def test_the_x_server_dying_mid_show_and_coming_back_leaves_the_show_going(profile, tmp_path):
     reference = tmp_path / "reference.jsonl"
-    done = _domepilot("play", SHOW, "--profile", str(profile), "--controller", AUTO_GO, "--fast",
-                      "--headless", "--events", str(reference))
+    done = domepilot("play", SHOW, "--profile", str(profile), "--controller", AUTO_GO, "--fast",
+                     "--headless", "--events", str(reference), timeout_s=300.0)
     assert done.returncode == 0, done.stderr
 
     events, video, shots = tmp_path / "events.jsonl", tmp_path / "rec.mp4", tmp_path / "shots"
@@ -171,8 +160,8 @@ def test_the_x_server_dying_mid_show_and_coming_back_leaves_the_show_going(profi
     assert missing, "no screenshot frame fell in the outage"
     after = min(n for n in wanted if n > max(missing) and (shots / f"{n}.png").exists())
     out = tmp_path / "render"
-    done = _domepilot("render", SHOW, "--profile", str(profile), "--out", str(out),
-                      "--frames", f"{after}:{after + 3}", "--no-progress")
+    done = domepilot("render", SHOW, "--profile", str(profile), "--out", str(out),
+                     "--frames", f"{after}:{after + 3}", "--no-progress")
     assert done.returncode == 0, done.stderr
     screen = _png(shots / f"{after}.png")
     same = np.abs(screen - _png(out / f"frame_{after:06d}.png"))

@@ -11,6 +11,7 @@ import ctypes
 import os
 import shutil
 import subprocess
+import sys
 from collections.abc import Iterator
 from contextlib import contextmanager
 
@@ -125,3 +126,16 @@ def close_top_windows(display: str) -> int:
         return count.value
     finally:
         x.XCloseDisplay(dpy)
+
+
+def dome_profile(size_px: int, fps: int) -> str:
+    """A display profile's text: a tilted 180-degree domemaster of ``size_px`` at ``fps``."""
+    return (f'description = "test dome, {size_px} px domemaster, {fps} fps"\n'
+            f'projection = "fisheye"\nfov_deg = 180.0\ntilt_deg = 30.0\n'
+            f"size_px = {size_px}\nfps = {fps}\n")
+
+
+def domepilot(*args: str, env: dict | None = None, timeout_s: float = 240.0) -> subprocess.CompletedProcess:
+    """`python -m domepilot ARGS` in a fresh process, its output captured as text."""
+    return subprocess.run([sys.executable, "-m", "domepilot", *args], capture_output=True, text=True,
+                          env=env, timeout=timeout_s)
