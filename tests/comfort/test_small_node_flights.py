@@ -138,3 +138,24 @@ def test_leaving_a_probe_on_its_far_side_from_the_target_does_not_pass_through_i
     assert gap.min() > 0.0                      # measured 2.2 m
     seg = path.segments[0]
     assert seg.duration_s / seg.thesis_duration_s < 4.0     # measured 3.03
+
+
+def test_a_chord_leave_low_over_a_body_climbs_off_it(scene):
+    # A 2.9 m probe 70 m over the Moon, the camera 47 m from it (not a radial leave), to Callisto
+    # near the probe's horizon: along the chord the camera skimmed the Moon at 100-1,000 m for
+    # 100 km, the skim's perceived distance took 80 % of the flight, and the climb after it broke
+    # the size-change limit at the 6 x cap (1.06 per s for 0.8 allowed, 8.2 x needed).
+    case = Case("Moon", 4.0094771570835224e-05, unit([0.54696, 0.75617, 0.35922]), 2.8866430724604153,
+                unit([-0.19402, 0.95831, -0.20976]), 47.25920686746681, "Callisto", "hmd")
+    sc, problems, path = flown(scene, case)
+    assert problems == []
+    seg = path.segments[0]
+    assert not seg.comfort.get("capped", False)
+    # It climbs: 10 % into the flight's length from the start, the camera is a tenth of the way
+    # (or more) as high above the Moon as it has come, where the skim had 2 %.
+    t = np.linspace(0.0, seg.duration_s, 20001)
+    pos = path.sample(t).position
+    travelled = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(pos, axis=0), axis=1))])
+    height = np.linalg.norm(pos - sc.position("Moon"), axis=1) - sc.node("Moon").radius_m
+    k = int(np.searchsorted(travelled, 2e4))
+    assert height[k] / travelled[k] > 0.1

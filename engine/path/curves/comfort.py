@@ -192,9 +192,12 @@ class Comfort(Curve):
         d_end = normalize(e) if 0.0 < np.linalg.norm(e) < RADIAL_FACTOR * re else None
         reach = float(np.linalg.norm(ctx.end.position_m - ctx.start.position_m))
         if ctx.graded_small_ends and has_small_radial_end(ctx):
-            # The graded variant also climbs off a body it would only graze (climb_away).
-            d_start = None if d_start is None else climb_away(ctx.relevant, ctx.start.position_m, d_start)
-            d_end = None if d_end is None else climb_away(ctx.relevant, ctx.end.position_m, d_end)
+            # The graded variant also climbs off a body it would only graze (climb_away), a
+            # radial end or a chord (grazing_chord_end).
+            d_start = grazing_chord_end(ctx, True) if d_start is None else \
+                climb_away(ctx.relevant, ctx.start.position_m, d_start)
+            d_end = grazing_chord_end(ctx, False) if d_end is None else \
+                climb_away(ctx.relevant, ctx.end.position_m, d_end)
         # Radial from a small node can point into the body beside it (a probe's Moon-facing side):
         # leaving (arriving) turns away from every body that ray would enter.
         if d_start is not None:
@@ -309,7 +312,8 @@ class Comfort(Curve):
 def has_small_radial_end(ctx: CurveContext) -> bool:
     """Whether a single flight (no waypoints) leaves or arrives radially at a node tiny against
     the flight (local scale under ``RADIAL_GRADING_RATIO`` of the distance), or radially on the
-    side of its node that faces away from the other end: then the ``graded_small_ends`` variant
+    side of its node that faces away from the other end, or leaves or arrives along a chord that
+    grazes the body beside it (:func:`grazing_chord_end`): then the ``graded_small_ends`` variant
     differs from the plain construction.
 
     The second case, at a node that is not a collision body (a spacecraft, a probe, a surface
@@ -331,7 +335,30 @@ def has_small_radial_end(ctx: CurveContext) -> bool:
             return True
         if outward * float(np.dot(wp.offset_m, chord)) < 0.0 and not _is_body(ctx.relevant, wp):
             return True
-    return False
+    return grazing_chord_end(ctx, True) is not None or grazing_chord_end(ctx, False) is not None
+
+
+def grazing_chord_end(ctx: CurveContext, start: bool) -> np.ndarray | None:
+    """For a single flight's end that does not leave (arrive) radially, is tiny against the flight
+    and lies low over a body (within ``SAME_BODY_FACTOR`` of its radii) along a chord that climbs
+    less than ``TURN_CLIMB_DEG`` off that body's horizon: the chord's direction turned to climb
+    (:func:`climb_away`; outward from the end, unit). Else None.
+
+    Along the chord, a target near the horizon, the camera skimmed the surface: a 2.9 m probe
+    95 m over the Moon, the camera 47 m from it, to Callisto flew 100 km at 100-1,000 m (the height
+    growing as the square of the distance), the perceived distance of that skim took 80 % of the
+    flight, and the climb that followed broke the size-change limit at the 6 x cap."""
+    if ctx.waypoints:
+        return None
+    wp = ctx.start if start else ctx.end
+    chord = ctx.end.position_m - ctx.start.position_m
+    reach = float(np.linalg.norm(chord))
+    off = float(np.linalg.norm(wp.offset_m))
+    if reach <= 0.0 or off < RADIAL_FACTOR * wp.node_radius_m or off >= RADIAL_GRADING_RATIO * reach:
+        return None
+    d = (chord if start else -chord) / reach
+    climbed = climb_away(ctx.relevant, wp.position_m, d)
+    return None if climbed is d else climbed
 
 
 def _is_body(idx: RelevantIndex, wp: Waypoint) -> bool:
