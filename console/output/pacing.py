@@ -126,8 +126,9 @@ class LivePacer:
             if not first:
                 self._work_spread_s = 0.7 * self._work_spread_s + 0.3 * abs(cost - self._work_s)
             self._work_s = cost if first else 0.7 * self._work_s + 0.3 * cost
-            # Capped at half a frame: a stall in one swap must not make the next frames early.
-            present = min(present, 0.5 * self.dt_s)
+            # Capped at two frames: a stall in one swap must not make the next frames early,
+            # but a big frame's copy to the X server (2048 px on llvmpipe: some 30 ms) is real.
+            present = min(present, 2.0 * self.dt_s)
             self._present_s = present if first else 0.7 * self._present_s + 0.3 * present
         self._ready_at_s = self._waited_at_s = None
         self.stats.shown += 1
