@@ -5,8 +5,8 @@ drawing, :meth:`LivePacer.next_instant` picks the first slot the frame can still
 frame's measured render time ahead), and the runner is ticked for that instant, so the show
 clock follows the wall clock. When the machine falls behind, the slots it cannot make are
 skipped: frames are dropped, never time. With vsync the frame then waits for the slot after;
-without, it is drawn for the instant it will be ready and shown then (off the grid). A frame shown more than ``late_tolerance_s`` after
-its slot is late. Drops and late frames are counted and logged as ``frames`` events (at most
+without, it is drawn for the instant it will be ready and shown then (off the grid). A frame
+shown more than ``late_tolerance_s`` after its instant is late. Drops and late frames are counted and logged as ``frames`` events (at most
 one per ``report_every_s``) with how late the worst one was. Without vsync the present (the
 swap) is started its measured duration before the instant; ``quality`` (a
 console.output.quality.QualityGovernor) hears of every frame's timing.
@@ -74,7 +74,8 @@ class LivePacer:
         return self.start_s + slot * self.dt_s
 
     def next_instant(self) -> float:
-        """The instant (clock s) the next frame will be shown at: the next slot it can make."""
+        """The instant (clock s) the next frame will be shown at: the next slot it can make, or
+        without vsync, where it cannot make the next slot, the instant it will be ready."""
         now = self.clock()
         self._picked_at_s = now
         # The mean work and twice its spread: a frame that varies is still ready in time.
@@ -127,7 +128,8 @@ class LivePacer:
                 self._work_spread_s = 0.7 * self._work_spread_s + 0.3 * abs(cost - self._work_s)
             self._work_s = cost if first else 0.7 * self._work_s + 0.3 * cost
             # Capped at two frames: a stall in one swap must not make the next frames early,
-            # but a big frame's copy to the X server (2048 px on llvmpipe: some 30 ms) is real.
+            # but a big frame's copy to the X server is real (at 2048 px on llvmpipe it takes
+            # longer than half a frame, the cap before, and every frame then counted late).
             present = min(present, 2.0 * self.dt_s)
             self._present_s = present if first else 0.7 * self._present_s + 0.3 * present
         self._ready_at_s = self._waited_at_s = None
