@@ -88,54 +88,105 @@ def play_loop(runner, stream, clock, *, fps: float, virtual: bool, events=None,
     ``on_frame(index, frame)`` is called after the draw. ``guard`` (console.operator.EscapeGuard)
     holds back a first Esc: STOP from Esc needs a second press within 2 s.
     """
-    dt_s = 1.0 / fps
     lamps = LampState(stream)
     lamps.update(runner)
-    started = clock()
-    if not virtual and pacer is None:
+    if virtual:
+        return _virtual_loop(runner, stream, clock, lamps, 1.0 / fps, events=events,
+                             on_frame=on_frame, output=output, max_seconds=max_seconds, guard=guard)
+    if pacer is None:
         pacer = LivePacer(fps, clock=clock, events=events,
                           vsync=bool(getattr(output, "vsync", False)),
                           quality=getattr(output, "quality", None))
+    return _live_loop(runner, stream, clock, lamps, pacer, events=events, on_frame=on_frame,
+                      output=output, max_seconds=max_seconds, guard=guard)
+
+
+def _take_commands(runner, stream, clock, events, guard) -> None:
+    """Feed the stream's commands to the runner and log the controllers' notices."""
+    for command in stream.poll():
+        if guard is None or guard.admit(command):
+            runner.command(command)
+    if events is not None:
+        for notice in stream.notices():
+            write_notice(events, clock(), notice)
+
+
+def _ends(runner, frame, started: float, max_seconds: float | None) -> int | None:
+    """The playback's status if it ends with ``frame`` (0 finished, 1 ``max_seconds``), else None."""
+    behavior = runner.behavior
+    if frame.state is State.FINISHED and (behavior is None or behavior.at_rest):
+        return 0
+    if max_seconds is not None and frame.t_mono_s - started >= max_seconds:
+        return 1
+    return None
+
+
+def _live_loop(runner, stream, clock, lamps: LampState, pacer, *, events, on_frame, output,
+               max_seconds: float | None, guard) -> PlaybackResult:
+    """Real time, one frame ahead: while the GL driver still rasterises a frame (a software
+    rasteriser does so on its own threads until the swap), the next frame is ticked and its
+    view computed (console.output.RunnerOutput.prepare), so that the CPU's two kinds of work
+    overlap instead of taking turns. Commands reach the runner before each tick, as before."""
+    started = clock()
+    prepare = getattr(output, "prepare", None)
+    instant = pacer.next_instant()
+    _take_commands(runner, stream, clock, events, guard)
+    frame = runner.tick(instant)
+    lamps.update(runner)
+    view = prepare(frame) if prepare is not None else None
     frame_no = 0
-
-    def result(status: int, frame) -> PlaybackResult:
-        if pacer is not None:
-            pacer.flush()
-        stats = pacer.stats if pacer is not None else None
-        return PlaybackResult(status, frame_no, frame.t_mono_s - started, frame.state.value,
-                              stats.late if stats else 0, stats.dropped if stats else 0)
-
     while True:
-        instant = None if virtual else pacer.next_instant()
-        for command in stream.poll():
-            if guard is None or guard.admit(command):
-                runner.command(command)
-        if events is not None:
-            for notice in stream.notices():
-                write_notice(events, clock(), notice)
-        frame = runner.tick(instant)
+        if output is not None:
+            if prepare is not None:
+                output.draw(frame_no, frame, view)
+            else:
+                output.draw(frame_no, frame)
+        if on_frame is not None:
+            on_frame(frame_no, frame)
+        status = _ends(runner, frame, started, max_seconds)
+        if status is None:
+            # The next frame, picked and ticked before this one is shown (see the docstring).
+            next_instant = pacer.next_instant(ahead_of=instant)
+            _take_commands(runner, stream, clock, events, guard)
+            next_frame = runner.tick(next_instant)
+            lamps.update(runner)
+            next_view = prepare(next_frame) if prepare is not None else None
+        pacer.wait_until(instant)
+        if output is not None:
+            output.present()
+        pacer.shown(instant)
+        frame_no += 1
+        if status is not None:
+            pacer.flush()
+            stats = pacer.stats
+            return PlaybackResult(status, frame_no, frame.t_mono_s - started, frame.state.value,
+                                  stats.late, stats.dropped)
+        instant, frame, view = next_instant, next_frame, next_view
+
+
+def _virtual_loop(runner, stream, clock, lamps: LampState, dt_s: float, *, events, on_frame,
+                  output, max_seconds: float | None, guard) -> PlaybackResult:
+    """On a virtual clock, as fast as the machine allows; in real time only where the show
+    waits for GO."""
+    started = clock()
+    frame_no = 0
+    while True:
+        _take_commands(runner, stream, clock, events, guard)
+        frame = runner.tick(None)
         lamps.update(runner)
         if output is not None:
             output.draw(frame_no, frame)
         if on_frame is not None:
             on_frame(frame_no, frame)
-        if instant is not None:
-            pacer.wait_until(instant)
         if output is not None:
             output.present()
-        if instant is not None:
-            pacer.shown(instant)
         frame_no += 1
-        behavior = runner.behavior
-        show_time = frame.t_mono_s - started
-        if frame.state is State.FINISHED and (behavior is None or behavior.at_rest):
-            return result(0, frame)
-        if max_seconds is not None and show_time >= max_seconds:
-            return result(1, frame)
-        if virtual:
-            if runner.awaiting_go:
-                # Only the operator moves the show on: wait for a command, one frame in real time.
-                command = stream.get(timeout_s=dt_s)
-                if command is not None and (guard is None or guard.admit(command)):
-                    runner.command(command)
-            clock.advance(dt_s)
+        status = _ends(runner, frame, started, max_seconds)
+        if status is not None:
+            return PlaybackResult(status, frame_no, frame.t_mono_s - started, frame.state.value)
+        if runner.awaiting_go:
+            # Only the operator moves the show on: wait for a command, one frame in real time.
+            command = stream.get(timeout_s=dt_s)
+            if command is not None and (guard is None or guard.admit(command)):
+                runner.command(command)
+        clock.advance(dt_s)

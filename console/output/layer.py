@@ -49,6 +49,8 @@ HEALTHY_S = 30.0
 
 #: ``draw`` drew the frame straight into the window's framebuffer: ``present`` swaps it.
 _IN_WINDOW = object()
+#: ``RunnerOutput.draw`` without a prepared view: it computes the view itself.
+_UNPREPARED = object()
 
 
 class OutputLayer:
@@ -285,6 +287,9 @@ class OutputLayer:
                 # Straight into the window's framebuffer: no copy (present() only swaps).
                 renderer.draw_into(view, self._renderer_ctx.screen, origin)
                 self._drawn, self._drawn_ctx = _IN_WINDOW, self._renderer_ctx
+                # Start the rasterising now: a software rasteriser would otherwise begin only
+                # at the swap, with the CPU idle while the loop prepares the next frame.
+                renderer.flush()
                 return
             self._drawn = renderer.draw(view)
             self._drawn_ctx = self._renderer_ctx
@@ -464,9 +469,15 @@ class RunnerOutput:
         """The layer's adaptive-quality governor (None where it has none), for the pacer."""
         return self.layer.quality
 
-    def draw(self, index: int, frame: Any) -> None:
+    def prepare(self, frame: Any) -> Any:
+        """The view of ``frame`` (CPU only, no GL: a loop may compute it while the frame before
+        is still being rasterised)."""
+        return frame_view(self.scene, frame)
+
+    def draw(self, index: int, frame: Any, view: Any = _UNPREPARED) -> None:
+        """Draw runner frame ``index``; ``view``: the view :meth:`prepare` made of it, if made."""
         self._index = index
-        self.layer.draw(index, frame_view(self.scene, frame))
+        self.layer.draw(index, frame_view(self.scene, frame) if view is _UNPREPARED else view)
 
     def present(self) -> None:
         self.layer.present()

@@ -10,12 +10,18 @@ shown more than ``late_tolerance_s`` after its instant is late. Drops and late f
 one per ``report_every_s``) with how late the worst one was. Without vsync the present (the
 swap) is started its measured duration before the instant; ``quality`` (a
 console.output.quality.QualityGovernor) hears of every frame's timing.
+
+A loop may pick the next frame's instant *ahead*, while the frame before it is still being
+finished (``next_instant(ahead_of=...)``): console.playback ticks the next frame while the GL
+driver rasterises this one. The next frame's work then starts once this one is shown, so its
+instant is this one's expected showing plus the measured work between two showings.
 """
 
 from __future__ import annotations
 
 import math
 import time
+from collections import deque
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
@@ -39,6 +45,18 @@ class PacingStats:
         return len(self.frame_times_s) / total if total > 0 else 0.0
 
 
+@dataclass
+class _Pending:
+    """A frame whose instant was picked and that is not yet shown (clock s)."""
+
+    instant_s: float
+    picked_at_s: float
+    skipped: int
+    ahead: bool
+    ready_at_s: float | None = None
+    waited_at_s: float | None = None
+
+
 class LivePacer:
     """Slots every ``1 / fps`` s of ``clock``; ``sleep`` waits (injectable for tests)."""
 
@@ -58,14 +76,13 @@ class LivePacer:
         self.quality = quality          # a console.output.quality.QualityGovernor, or None
         self.start_s = clock()
         self.stats = PacingStats()
-        self._slot = -1                 # the slot of the frame being made
-        self._skipped = 0               # slots skipped before it
-        self._work_s = 0.0              # estimated time from next_instant() to frame ready
+        self._slot = -1                 # the slot of the frame picked last
+        self._work_s = 0.0              # estimated time from the start of a frame's work to ready
         self._work_spread_s = 0.0       # its mean deviation (same moving average)
         self._present_s = 0.0           # estimated time the present (swap) takes, without vsync
-        self._ready_at_s: float | None = None
-        self._waited_at_s: float | None = None
-        self._picked_at_s = 0.0
+        self._lead_s = 0.0              # picked ahead: estimated time from the pick to the
+                                        # frame before it being ready
+        self._pending: deque[_Pending] = deque()
         self._last_shown_s: float | None = None
         self._report = {"late": 0, "dropped": 0, "max_late_s": 0.0}
         self._reported_at_s = self.start_s
@@ -73,14 +90,21 @@ class LivePacer:
     def instant(self, slot: int) -> float:
         return self.start_s + slot * self.dt_s
 
-    def next_instant(self) -> float:
+    def next_instant(self, ahead_of: float | None = None) -> float:
         """The instant (clock s) the next frame will be shown at: the next slot it can make, or
-        without vsync, where it cannot make the next slot, the instant it will be ready."""
+        without vsync, where it cannot make the next slot, the instant it will be ready.
+
+        ``ahead_of``: the instant of the frame before it, picked but not yet shown; this frame's
+        work starts once that one is on the screen."""
         now = self.clock()
-        self._picked_at_s = now
+        swap_s = 0.0 if self.vsync else self._present_s
+        start = now
+        if ahead_of is not None:
+            # When the frame before it will be on the screen: at its instant, or later where
+            # what is left of it (this pick's own work, then its swap) takes longer.
+            start = max(ahead_of, now + self._lead_s + swap_s)
         # The mean work and twice its spread: a frame that varies is still ready in time.
-        earliest = (now + self._work_s + 2.0 * self._work_spread_s
-                    + (0.0 if self.vsync else self._present_s))
+        earliest = start + self._work_s + 2.0 * self._work_spread_s + swap_s
         slot = max(self._slot + 1, math.ceil((earliest - self.start_s) / self.dt_s - 1e-9))
         instant = self.instant(slot)
         if not self.vsync and self._slot >= 0 and slot > self._slot + 1:
@@ -90,38 +114,58 @@ class LivePacer:
             # the last slot before that instant, and the slots passed before it are dropped.
             instant = earliest
             slot = max(self._slot + 1, math.floor((earliest - self.start_s) / self.dt_s + 1e-9))
-        skipped = slot - self._slot - 1
-        self._skipped = 0
-        if skipped > 0 and self._slot >= 0:
+        skipped = slot - self._slot - 1 if self._slot >= 0 else 0
+        if skipped > 0:
             self.stats.dropped += skipped
             self._report["dropped"] += skipped
-            self._skipped = skipped
         self._slot = slot
+        self._pending.append(_Pending(instant, now, skipped, ahead_of is not None))
         return instant
+
+    def _frame(self, instant_s: float) -> _Pending:
+        """The pending frame of ``instant_s`` (frames are finished in the order picked)."""
+        while self._pending:
+            if self._pending[0].instant_s == instant_s:
+                return self._pending[0]
+            self._pending.popleft()      # picked and never shown (the loop gave it up)
+        return _Pending(instant_s, self.clock(), 0, False)
 
     def wait_until(self, instant_s: float) -> None:
         """Sleep until the frame for ``instant_s`` is to be presented: with vsync half a frame
         before it (the swap then waits for the display's refresh); without, the present's
         measured duration before it (a software rasteriser finishes the frame and copies it to
         the X server in the swap), so that the frame is on the screen at its instant."""
-        self._ready_at_s = self.clock()
+        frame = self._frame(instant_s)
+        frame.ready_at_s = self.clock()
+        later = self._pending[1] if len(self._pending) > 1 else None
+        if later is not None and later.ahead and self.stats.shown > 0:
+            # The next frame was picked before this one was ready: how long before.
+            lead = max(0.0, frame.ready_at_s - later.picked_at_s)
+            self._lead_s = 0.7 * self._lead_s + 0.3 * lead
         target = instant_s - (0.5 * self.dt_s if self.vsync else self._present_s)
-        wait = target - self._ready_at_s
+        wait = target - frame.ready_at_s
         if wait > 0:
             self.sleep(wait)
-        self._waited_at_s = self.clock()
+        frame.waited_at_s = self.clock()
 
     def shown(self, instant_s: float) -> float:
         """Record that the frame for ``instant_s`` is on screen now; returns how late (s, >= 0)."""
         now = self.clock()
         late_s = max(0.0, now - instant_s)
-        # The work estimate (pick to ready, waits left out) is a moving average over a few
-        # frames; the first frame (shaders compiled, buffers made) is left out of it.
-        ready = self._ready_at_s if self._ready_at_s is not None else now
-        cost = max(0.0, ready - self._picked_at_s)
-        present = max(0.0, now - (self._waited_at_s if self._waited_at_s is not None else now))
+        frame = self._frame(instant_s)
+        if self._pending:
+            self._pending.popleft()
+        # The work estimate (waits left out) is a moving average over a few frames; the first
+        # frame (shaders compiled, buffers made) is left out of it. A frame picked ahead started
+        # its work when the frame before it was shown; any other when its instant was picked.
+        ready = frame.ready_at_s if frame.ready_at_s is not None else now
+        began = frame.picked_at_s
+        if frame.ahead and self._last_shown_s is not None:
+            began = max(began, self._last_shown_s)
+        cost = max(0.0, ready - began)
+        present = max(0.0, now - (frame.waited_at_s if frame.waited_at_s is not None else now))
         if self.quality is not None and self.stats.shown > 0:
-            self.quality.frame(now, late_s > self.late_tolerance_s, self._skipped, cost + present)
+            self.quality.frame(now, late_s > self.late_tolerance_s, frame.skipped, cost + present)
         if self.stats.shown > 0:
             first = self.stats.shown == 1
             if not first:
@@ -132,7 +176,6 @@ class LivePacer:
             # longer than half a frame, the cap before, and every frame then counted late).
             present = min(present, 2.0 * self.dt_s)
             self._present_s = present if first else 0.7 * self._present_s + 0.3 * present
-        self._ready_at_s = self._waited_at_s = None
         self.stats.shown += 1
         if self._last_shown_s is not None and len(self.stats.frame_times_s) < self.KEEP_INTERVALS:
             self.stats.frame_times_s.append(now - self._last_shown_s)

@@ -17,7 +17,7 @@ import numpy as np
 
 from domepilot.engine.errors import RenderError
 from domepilot.engine.render.bodies import BodyLayer, body_instances
-from domepilot.engine.render.context import is_software_renderer, open_context
+from domepilot.engine.render.context import gl_function, is_software_renderer, open_context
 from domepilot.engine.render.cubemap import GL_TEXTURE_CUBE_MAP_SEAMLESS, CubeTarget
 from domepilot.engine.render.deepsky import GalaxyLayer, galaxy_rows
 from domepilot.engine.render.markers import LineLayer, PointLayer, SpriteLayer, marker_rows, sprite_rows, trail_segments
@@ -84,6 +84,7 @@ class Renderer:
         self._cube_px = 0
         self._cube: Any = None           # CubeTarget; None for a perspective frame
         self._dirs: Any = None           # the final pass's direction table, if any
+        self._gl_flush: Any = None       # glFlush of this renderer's context, once looked up
 
     # -- set-up ---------------------------------------------------------------------------------
 
@@ -281,6 +282,14 @@ class Renderer:
         x, y = origin_px
         with self.ctx:
             self._draw(view, (framebuffer, (x, y, width, height)))
+
+    def flush(self) -> None:
+        """Hand what was drawn to the GL driver without waiting for it (glFlush): a software
+        rasteriser starts rasterising on its own threads at once, not at the swap or read."""
+        with self.ctx:
+            if self._gl_flush is None:
+                self._gl_flush = gl_function(self.ctx, "glFlush", None)
+            self._gl_flush()
 
     @property
     def framebuffer(self) -> Any:

@@ -214,7 +214,8 @@ def orbit_trail(scene: Any, node: Any, t_tdb_s: float, positions: dict[str, np.n
     """World positions of the node's last ~90 % orbit, relative to its parent's current position.
 
     The period comes from Kepler's third law with the parent's GM (planets: the Sun's); nodes
-    without a known parent GM or with periods beyond 1000 years get no trail.
+    without a known parent GM or with periods beyond 1000 years get no trail. The trail has
+    ``samples`` to twice that many points on a fixed grid of times, then the body itself.
     """
     center = "Sun" if node.parent in (None, "SolarSystemBarycenter") else node.parent
     gm = _GM_M3_S2.get(center)
@@ -226,34 +227,68 @@ def orbit_trail(scene: Any, node: Any, t_tdb_s: float, positions: dict[str, np.n
     period_s = 2.0 * math.pi * math.sqrt(r ** 3 / gm)
     if period_s > 1000 * 365.25 * 86400.0:
         return None
-    # Quantise the time so consecutive frames reuse the relative orbit; the parent's current
-    # position is added afresh each frame, so the trail always ends at the body.
-    step = period_s / 4096.0
-    rel = _relative_orbit(scene, node.id, center, round(t_tdb_s / step), step, period_s, samples)
+    # The samples sit on a grid of times whose spacing is a power of two seconds: it stays put
+    # while r (and so the period) varies along an eccentric orbit, so that from one frame to the
+    # next the trail's samples are the same and only a new one is computed now and then.
+    spacing_s = 2.0 ** math.floor(math.log2(0.9 * period_s / (samples - 1)))
+    count = max(2, math.ceil(0.9 * period_s / spacing_s))
+    last = math.floor(t_tdb_s / spacing_s)
+    rel = _relative_orbit(scene, node.id, center, spacing_s, last, count)
     if rel is None:
         return None
-    out: np.ndarray = rel + positions[center]
-    out[-1] = positions[node.id]
+    out: np.ndarray = np.empty((count + 1, 3))
+    out[:count] = rel + positions[center]
+    out[count] = positions[node.id]
     return out
 
 
-# Per scene: (node id, centre id, tick, step s, samples) -> relative orbit (None: out of range).
-_OrbitKey = tuple[str, str, int, float, int]
-_ORBIT_CACHE: weakref.WeakKeyDictionary[Any, dict[_OrbitKey, np.ndarray | None]] = weakref.WeakKeyDictionary()
+@dataclass
+class _OrbitSamples:
+    """Positions of a node relative to its centre at the times ``(first + i) * spacing_s``."""
+
+    first: int
+    rel_m: np.ndarray
 
 
-def _relative_orbit(scene: Any, node_id: str, center: str, tick: int, step: float,
-                    period_s: float, samples: int) -> np.ndarray | None:
-    """Positions of ``node_id`` relative to ``center`` over 0.9 periods ending at ``tick * step``."""
+# Per scene: (node id, centre id, spacing s) -> the samples computed so far, or the first grid
+# index of a trail that was out of an ephemeris' range.
+_OrbitKey = tuple[str, str, float]
+_ORBIT_CACHE: weakref.WeakKeyDictionary[Any, dict[_OrbitKey, _OrbitSamples | int]] = weakref.WeakKeyDictionary()
+
+
+def _relative_orbit(scene: Any, node_id: str, center: str, spacing_s: float, last: int,
+                    count: int) -> np.ndarray | None:
+    """Positions of ``node_id`` relative to ``center`` (count, 3) m at the grid times
+    ``(last - count + 1 .. last) * spacing_s``: samples already computed are reused, only the
+    new ones are evaluated (one or two a minute of sky time for the fastest trails)."""
     per_scene = _ORBIT_CACHE.setdefault(scene, {})
-    key: _OrbitKey = (node_id, center, tick, step, samples)
-    if key not in per_scene:
-        if len(per_scene) > 512:
-            per_scene.clear()
-        times = tick * step - np.linspace(0.9 * period_s, 0.0, samples)
-        try:
-            per_scene[key] = scene.positions(node_id, times) - scene.positions(center, times)
-        except Exception:  # noqa: BLE001 - outside an ephemeris' range: no trail, still a frame
-            per_scene[key] = None
-    rel = per_scene[key]
-    return None if rel is None else rel.copy()
+    key: _OrbitKey = (node_id, center, spacing_s)
+    first = last - count + 1
+    held = per_scene.get(key)
+    if held == first:
+        return None                                       # out of range at this very sample
+    try:
+        if isinstance(held, _OrbitSamples) and held.first <= first <= held.first + len(held.rel_m):
+            have_to = held.first + len(held.rel_m)            # one past the last sample held
+            if last >= have_to:
+                held = _OrbitSamples(held.first, np.concatenate(
+                    [held.rel_m, _evaluate(scene, node_id, center, spacing_s, have_to, last)]))
+        else:
+            if len(per_scene) > 512:
+                per_scene.clear()
+            held = _OrbitSamples(first, _evaluate(scene, node_id, center, spacing_s, first, last))
+    except Exception:  # noqa: BLE001 - outside an ephemeris' range: no trail, still a frame
+        per_scene[key] = first                            # tried again once the grid moves on
+        return None
+    if held.first < first - count:                          # keep at most two trails' worth
+        held = _OrbitSamples(first, held.rel_m[first - held.first:])
+    per_scene[key] = held
+    start = first - held.first
+    return held.rel_m[start:start + count].copy()
+
+
+def _evaluate(scene: Any, node_id: str, center: str, spacing_s: float, first: int, last: int) -> np.ndarray:
+    """Relative positions (last - first + 1, 3) m at the grid times ``first .. last``."""
+    times = np.arange(first, last + 1, dtype=float) * spacing_s
+    rel: np.ndarray = scene.positions(node_id, times) - scene.positions(center, times)
+    return rel

@@ -190,3 +190,90 @@ def test_pacer_counts_a_late_frame_with_how_late():
     late = [f for e, _, f in log.records if e == "frames" and f["late"]]
     assert len(late) == 1 and 150 < late[0]["max_late_ms"] < 210
     assert pacer.stats.dropped >= 5            # the slots the slow frame covered
+
+
+class Busy:
+    """A stand-in quality governor: what the pacer tells it of every frame."""
+
+    def __init__(self) -> None:
+        self.busy_s: list[float] = []
+
+    def frame(self, now_s, late, dropped, busy_s):
+        self.busy_s.append(busy_s)
+
+
+def _run_ahead(pacer: LivePacer, clock: FakeClock, frames: int, *, draw_s: float, tick_s: float,
+               raster_s: float, copy_s: float, ahead: bool) -> tuple[list[float], list[float]]:
+    """A software rasteriser's frame loop on the fake clock: the draw (the CPU's GL commands,
+    ``draw_s``) starts ``raster_s`` of rasterising on other threads, which the swap waits for
+    before its copy (``copy_s``); ``tick_s`` is the runner's tick and the frame's view. With
+    ``ahead`` the next frame is picked and ticked while this one rasterises (console.playback's
+    live loop); without, after it is shown. Returns (instants, times shown)."""
+    instants: list[float] = []
+    shown: list[float] = []
+    instant = pacer.next_instant()
+    clock.now += tick_s
+    for _ in range(frames):
+        clock.now += draw_s
+        raster_done = clock.now + raster_s
+        if ahead:
+            following = pacer.next_instant(ahead_of=instant)
+            clock.now += tick_s
+        pacer.wait_until(instant)
+        clock.now = max(clock.now, raster_done) + copy_s
+        pacer.shown(instant)
+        instants.append(instant)
+        shown.append(clock.now)
+        if not ahead:
+            following = pacer.next_instant()
+            clock.now += tick_s
+        instant = following
+    return instants, shown
+
+
+def test_pacer_ahead_keeps_every_slot_and_counts_only_the_work_when_frames_are_cheap():
+    clock, busy = FakeClock(), Busy()
+    pacer = LivePacer(30.0, clock=clock, sleep=clock.sleep, quality=busy)
+    instants, shown = _run_ahead(pacer, clock, 120, draw_s=0.004, tick_s=0.003, raster_s=0.006,
+                                 copy_s=0.001, ahead=True)
+    steps = [b - a for a, b in zip(instants, instants[1:])]
+    assert all(abs(s - 1 / 30) < 1e-9 for s in steps)
+    assert pacer.stats.dropped == 0 and pacer.stats.late == 0
+    # Once the swap's estimate has settled each frame is on the screen at its instant.
+    assert all(abs(t - i) < 1e-3 for t, i in zip(shown[10:], instants[10:]))
+    # What the quality governor hears is the work between two showings (4 + 3 ms, and the
+    # swap's 1 ms copy: the rasterising ended during the sleep), not the sleep before each
+    # instant (a pick ahead counted from the pick would hear the whole 33 ms slot).
+    assert all(abs(b - 0.008) < 1e-6 for b in busy.busy_s[10:])
+
+
+def test_pacer_ahead_overlaps_the_tick_with_the_rasterising():
+    # 12 ms of GL commands, 10 ms of tick and view, 15 ms of rasterising, 4 ms of copy: one
+    # after the other 41 ms a frame (24 fps); with the tick during the rasterising 31 ms, so
+    # every 30 fps slot is made.
+    rates = {}
+    for ahead in (False, True):
+        clock = FakeClock()
+        pacer = LivePacer(30.0, clock=clock, sleep=clock.sleep)
+        instants, shown = _run_ahead(pacer, clock, 300, draw_s=0.012, tick_s=0.010,
+                                     raster_s=0.015, copy_s=0.004, ahead=ahead)
+        late = [t - i for t, i in zip(shown[20:], instants[20:]) if t - i > 0.5 / 30]
+        assert not late, (ahead, late[:3])
+        rates[ahead] = (len(shown) - 21) / (shown[-1] - shown[20])
+        # The show clock is the wall clock: the frame shown last is for the instant it is shown.
+        assert abs(shown[-1] - instants[-1]) < 1e-3
+    assert abs(rates[False] - 1 / 0.041) < 0.3
+    assert abs(rates[True] - 30.0) < 0.05
+
+
+def test_pacer_ahead_without_enough_time_drops_slots_and_shows_frames_when_ready():
+    # 25 ms of commands and 15 ms of rasterising behind them: 44 ms a frame even with the
+    # overlap; each frame is drawn for the instant it will be on the screen, so none is late.
+    clock = FakeClock()
+    pacer = LivePacer(30.0, clock=clock, sleep=clock.sleep)
+    instants, shown = _run_ahead(pacer, clock, 200, draw_s=0.025, tick_s=0.010,
+                                 raster_s=0.015, copy_s=0.004, ahead=True)
+    gaps = [b - a for a, b in zip(shown[20:], shown[21:])]
+    assert all(abs(g - 0.044) < 2e-3 for g in gaps)
+    assert all(abs(t - i) < 0.5 / 30 for t, i in zip(shown[20:], instants[20:]))
+    assert pacer.stats.dropped >= 40
