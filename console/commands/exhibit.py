@@ -253,8 +253,11 @@ def _player_factory(args: argparse.Namespace, schedule, clock, cache):
         log = logging.getLogger("exhibit")
 
         def log_event(name: str, fields: dict) -> None:
+            # The wait before the next reopen goes in the line: the log is the exhibit's only
+            # record of the backoff.
             log.info("%s %s %s", name, fields.get("output", ""), fields.get("status", "")
-                     + (f": {fields['reason']}" if fields.get("reason") else ""))
+                     + (f": {fields['reason']}" if fields.get("reason") else "")
+                     + (f" (retry in {fields['retry_in_s']:g} s)" if "retry_in_s" in fields else ""))
 
         def output_factory():
             return RenderOutput(profile, fps=fps, out_dir=args.render, size_px=args.size,
