@@ -45,7 +45,9 @@ class OutputFrame:
 
 
 class FrameOutput(Protocol):
-    """A frame sink; ``fps`` is the rate at which the player offers frames."""
+    """A frame sink; ``fps`` is the rate at which the player offers frames. One that reopens
+    outputs of its own (:class:`RenderOutput`) may also have ``down``: the labels of those
+    waiting for their reopen, which the player reports as down parts."""
 
     fps: float
 
@@ -62,16 +64,18 @@ OutputFactory = Callable[[], FrameOutput]
 class RenderOutput:
     """The exhibit's picture through the output layer (console.output): the profile's frames
     (size override ``size_px``) to ``outputs`` (``--output`` specs: a window on the dome's
-    screen, files, streams) and, with ``out_dir``, numbered frames there.
+    screen, files, streams) and, with ``out_dir``, numbered frames there. ``window_factory``:
+    the layer's (a stand-in window for tests; None: the live window).
 
     Inside the layer a lost window or stream is logged (``log_event``) and reopened on its own
-    while the others go on; a failure to open at all raises, and the player restarts the whole
-    output after its backoff.
+    while the others go on (``down`` names it meanwhile); a failure to open at all raises, and
+    the player restarts the whole output after its backoff.
     """
 
     def __init__(self, profile: Any, *, fps: float, out_dir: str | Path | None = None,
                  size_px: int | None = None, fmt: str = "png", outputs: tuple[str, ...] = (),
-                 log_event: Callable[[str, dict], None] | None = None) -> None:
+                 log_event: Callable[[str, dict], None] | None = None,
+                 window_factory: Callable[..., Any] | None = None) -> None:
         prof = load_profile(profile)
         specs = parse_outputs(list(outputs), "--output")
         if out_dir:
@@ -79,12 +83,19 @@ class RenderOutput:
         self.fps = float(fps)
         self.layer: OutputLayer | None = OutputLayer(specs, output_settings(prof, size_px=size_px), fps=self.fps,
                                  events=_EventsToLog(log_event) if log_event else None,
-                                 folder_format=fmt, title="domepilot exhibit").open()
+                                 folder_format=fmt, title="domepilot exhibit",
+                                 window_factory=window_factory).open()
         #: A window is shown black, frame after frame, while the dome is dark (its events are
         #: handled, a closed window noticed); files and streams need only one black frame.
         self.every_frame = any(s.kind == "window" for s in specs)
         self.rendered = 0
         self._fitted: tuple[Any, Any] | None = None     # (still, fitted to this frame)
+
+    @property
+    def down(self) -> tuple[str, ...]:
+        """The outputs inside the layer that are down, waiting for their reopen (``window:0``
+        while its X server is gone): the exhibit's health names them."""
+        return tuple(self.layer.down) if self.layer is not None else ()
 
     @property
     def renderer(self) -> Any:

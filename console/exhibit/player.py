@@ -35,7 +35,8 @@ class PlayerStatus:
     ``dark``. ``state`` is the runner state name (``playing``, ``standby`` ...), ``cue_index``
     the cue reached (0-based) and ``waiting_for_go`` True at a stop that waits for GO.
     ``parts``: faults and recoveries of the player's own parts since the last tick; ``down``:
-    the parts that are down now, waiting for their restart (the show goes on without them).
+    the parts that are down now, waiting for their restart (the show goes on without them), and
+    the outputs the output layer is reopening, by their labels (``window:0``).
     ``passed``: the controller states (``devices.commands.STATE_NAMES``, with the cue index)
     the show went through since the last tick, in order, the last one the state now; a flight
     shorter than a tick goes standby -> flying -> standby between two ticks, and a box that

@@ -29,8 +29,10 @@ The output (a renderer) is a part of its own: it is built on the first frame, an
 raises, the player closes it, reports the fault in :attr:`PlayerStatus.parts`, and builds a new
 one after a backoff (1, 2, 4 ... 60 s, the supervisor's :class:`Backoff`), while the show goes
 on without pictures. A renderer's first good frame is reported as ``recovered`` (it clears the
-faults before it, like a good player restart). Without an output the player runs headless (no
-GL at all).
+faults before it, like a good player restart). A window or stream that the output layer lost
+and reopens on its own (the X server gone) raises nothing here: it is reported in
+:attr:`PlayerStatus.down` under its label (``window:0``) until it is back, and restarts
+nothing. Without an output the player runs headless (no GL at all).
 
 Errors that are the show file's (it does not load, a flight cannot be planned) raise
 :class:`ShowUnavailable` before anything changes; any other exception is a player fault for the
@@ -193,6 +195,10 @@ class RunnerPlayer:
         passed, self._passed = tuple(self._passed), []
         down = ("renderer",) if self.output_factory is not None and self.output is None \
             and self._output_restart_s is not None and self._output_recovering else ()
+        # Outputs the output layer reopens itself (a window whose X server went away): not a
+        # fault of the player or its renderer, nothing restarts for them, but the health says
+        # the dome has no picture.
+        down += tuple(getattr(self.output, "down", ()))
         if reports or down or passed:
             status = PlayerStatus(status.activity, status.state, status.cue_index,
                                   status.waiting_for_go, status.finished, reports, down,

@@ -119,6 +119,12 @@ class OutputLayer:
     def labels(self) -> list[str]:
         return [s.spec.label for s in self._slots]
 
+    @property
+    def down(self) -> list[str]:
+        """The labels of the outputs closed after a fault, waiting for their reopen (a window
+        lost with its X server until it comes back)."""
+        return [s.spec.label for s in self._slots if s.part is None and s.retry_at_s is not None]
+
     def open(self) -> OutputLayer:
         """Open every output; raises OutputError (or the spec's error) when one cannot open."""
         try:

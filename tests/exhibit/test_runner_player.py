@@ -11,6 +11,7 @@ from __future__ import annotations
 import datetime as dt
 import json
 import math
+import time
 from pathlib import Path
 
 import numpy as np
@@ -18,7 +19,7 @@ import pytest
 from exhelpers import drive
 
 from domepilot.console.cli import main
-from domepilot.console.errors import ShowFileError
+from domepilot.console.errors import OutputError, ShowFileError
 from domepilot.console.exhibit.clock import FakeClock
 from domepilot.console.exhibit.player import ShowUnavailable
 from domepilot.console.exhibit.runner_player import RunnerPlayer
@@ -209,6 +210,109 @@ def test_renderer_fault_restarts_the_renderer_while_the_show_goes_on(tmp_path):
     assert indices == sorted(indices) and len(set(indices)) == len(indices)
     # frames at the output's rate during the show (4 fps on a 0.25 s clock: every step)
     assert np.diff([f[1] for f in frames[:50]]) == pytest.approx(0.25)
+
+
+class ReopeningOutput:
+    """A frame output that loses one of its own outputs and reopens it itself, as the output
+    layer does with a window whose X server went away: it raises nothing, ``down`` names it."""
+
+    fps = 4.0
+
+    def __init__(self) -> None:
+        self.down: tuple[str, ...] = ()
+        self.written = 0
+
+    def write(self, frame) -> None:
+        self.written += 1
+
+    def close(self) -> None:
+        pass
+
+
+def test_an_output_the_layer_reopens_is_down_in_the_health_and_restarts_nothing(tmp_path):
+    outputs: list[ReopeningOutput] = []
+
+    def factory():
+        outputs.append(ReopeningOutput())
+        return outputs[-1]
+
+    rig = Rig(tmp_path, DUE - dt.timedelta(seconds=2), output_factory=factory)
+    rig.run_until(lambda: rig.sup.current is not None, 10)
+    assert rig.sup.health()["status"] == "ok"
+    (out,) = outputs
+    out.down = ("window:0",)            # the X server gone: no picture, the show plays on
+    written = out.written
+    rig.run_until(lambda: out.written >= written + 8, 10)
+    h = rig.sup.health()
+    assert h["status"] == "degraded" and h["failed_parts"] == ["window:0"], h
+    assert h["faults"] == {} and h["playing"]["entry"] == "tour"
+    out.down = ()                       # reopened on the next server
+    rig.run_until(lambda: out.written >= written + 12, 10)
+    assert rig.sup.health()["status"] == "ok" and rig.sup.health()["failed_parts"] == []
+    rig.run_until(lambda: rig.sup.counts["shows_run"] == 1, 300)
+    # Nothing was restarted for it: one player, one output, no fault counted, no resume.
+    assert len(rig.players) == 1 and len(outputs) == 1
+    assert not rig.sup.faults and not rig.sup.counts["resumed"]
+    assert rig.sup.history[-1]["how"] == "finished"
+
+
+class StandInWindow:
+    """The output layer's window without a display: its X server goes away while ``gone``
+    holds True (events and opens fail, as LiveWindow's do)."""
+
+    def __init__(self, spec, gone: dict, title: str = "", vsync: bool = True) -> None:
+        self.spec, self.gone = spec, gone
+        self.size_px, self.screen_px, self.gl_renderer, self.vsync = (64, 64), None, "stand-in", False
+        self.ctx = None
+        self.presented = 0
+
+    def open(self):
+        if self.gone["now"]:
+            raise OutputError("--output window: cannot open the window (x11 not available)")
+        self.ctx = object()
+        return self.ctx
+
+    def poll(self) -> list[str]:
+        if self.gone["now"]:
+            raise OutputError(f"{self.spec.label}: the X server went away")
+        return []
+
+    def present(self, fbo, image_px) -> None:
+        self.presented += 1
+
+    def close(self) -> None:
+        self.ctx = None
+
+
+def test_the_render_output_names_the_window_the_layer_is_reopening():
+    from domepilot.console.exhibit.output import OutputFrame, RenderOutput
+
+    gone = {"now": False}
+    logged: list[tuple[str, dict]] = []
+    out = RenderOutput("dome-unidirectional", fps=10.0, size_px=64, outputs=("window",),
+                       log_event=lambda name, fields: logged.append((name, fields)),
+                       window_factory=lambda spec, **kw: StandInWindow(spec, gone, **kw))
+    try:
+        def black(i: int) -> OutputFrame:
+            return OutputFrame(i, 0.0, None, None, 0.0, 1.0)
+
+        out.write(black(0))
+        assert out.down == ()
+        gone["now"] = True
+        out.write(black(1))                  # the window's events: the server is gone
+        assert out.down == ("window:0",)
+        time.sleep(0.6)                      # past the first wait (0.5 s, real time)
+        out.write(black(2))                  # a reopen, failing
+        assert out.down == ("window:0",)
+        gone["now"] = False
+        time.sleep(1.1)                      # past the second wait (1 s)
+        out.write(black(3))
+        assert out.down == ()
+    finally:
+        out.close()
+    assert out.down == ()
+    statuses = [(f["status"], f.get("retry_in_s")) for _, f in logged if f["output"] == "window:0"]
+    assert statuses == [("opened", None), ("lost", 0.5), ("reopen_failed", 1.0), ("reopened", None)]
 
 
 def test_idle_behaviour_runs_between_shows(tmp_path):

@@ -8,8 +8,9 @@ display number. Checked from the outside, in the exhibit's log file, its state f
 screen: the process goes on and ends with status 0 at --until; the window is lost, reopened
 with backoff and back, showing a lit picture; the tour started at its time as in a run without
 the fault; no part was restarted (the output's fault restarts the output, never the player or
-the show). With the server gone for good the exhibit plays on without a picture to --until,
-the window retried with waits that double up to 10 s. Under CI=true a missing Xvfb, pygame or
+the show); health.json said `degraded` (failed part `window:0`) during the outage and `ok`
+after it. With the server gone for good the exhibit plays on without a picture to --until, the
+window retried with waits that double up to 10 s, its health `degraded`. Under CI=true a missing Xvfb, pygame or
 OpenGL fails instead of skipping.
 """
 
@@ -96,9 +97,12 @@ def _has(where: Path, prefix: str) -> bool:
     return any(msg.startswith(prefix) for _, msg in _lines(where))
 
 
-def _wait(pred, what: str, proc: subprocess.Popen, timeout_s: float = 60.0) -> None:
+def _wait(pred, what: str, proc: subprocess.Popen, timeout_s: float = 60.0, each=None) -> None:
+    """Until ``pred()``; ``each()`` is called at every look (to watch something meanwhile)."""
     deadline = time.monotonic() + timeout_s
     while time.monotonic() < deadline:
+        if each is not None:
+            each()
         if pred():
             return
         assert proc.poll() is None, f"the exhibit ended while waiting for {what}: {proc.communicate()[1]}"
@@ -117,6 +121,15 @@ def _schedule(where: Path) -> list[str]:
 
 def _state(where: Path) -> dict:
     return json.loads((where / "state" / "state.json").read_text())
+
+
+def _health(where: Path) -> tuple[str, tuple[str, ...]]:
+    """health.json's status and failed parts (written every 5 s of schedule, atomically)."""
+    path = where / "state" / "health.json"
+    if not path.exists():
+        return "not written yet", ()
+    doc = json.loads(path.read_text())
+    return doc["status"], tuple(doc["failed_parts"])
 
 
 def _lit(display: str) -> float:
@@ -180,13 +193,17 @@ def test_the_x_server_dying_under_the_exhibit_and_coming_back(profile, tmp_path)
         lit_before = _lit(display)
         _kill(server)
         _wait(lambda: _has(run, "output window:0 lost"), "the loss", proc)
-        _wait(lambda: _has(run, "output window:0 reopen_failed"), "a failed reopen", proc)
+        # Each health.json written while the window is down (at least one: the outage lasts
+        # longer than the 2.5 s of real time between two).
+        seen: set = set()
+        watch = lambda: seen.add(_health(run))  # noqa: E731
+        _wait(lambda: _has(run, "output window:0 reopen_failed"), "a failed reopen", proc, each=watch)
         # The tour comes due with no X server: it must start on time all the same.
-        _wait(lambda: _has(run, "starting tour"), "the tour", proc)
+        _wait(lambda: _has(run, "starting tour"), "the tour", proc, each=watch)
         assert not _has(run, "output window:0 reopened")
         server, again = start_xvfb(SIZE_PX, SIZE_PX, number)
         assert again == display
-        _wait(lambda: _has(run, "output window:0 reopened"), "the reopen", proc)
+        _wait(lambda: _has(run, "output window:0 reopened"), "the reopen", proc, each=watch)
         assert proc.poll() is None
         deadline = time.monotonic() + 10
         while lit_after <= 1.0 and time.monotonic() < deadline and proc.poll() is None:
@@ -221,8 +238,9 @@ def test_the_x_server_dying_under_the_exhibit_and_coming_back(profile, tmp_path)
     assert cur["entry"] == "tour" and cur["started_utc"] == ref["started_utc"] == TOUR_UTC, (cur, ref)
     assert cur["cue_index"] == ref["cue_index"] == 1, (cur, ref)
     _no_restart(run, err)
-    health = json.loads((run / "state" / "health.json").read_text())
-    assert health["status"] == "ok" and health["failed_parts"] == [], health
+    # The health said the window was down while it was, and all is well again after it.
+    assert ("degraded", ("window:0",)) in seen, seen
+    assert _health(run) == ("ok", ()), _health(run)
 
 
 def test_with_the_x_server_gone_for_good_the_exhibit_plays_on_without_a_picture(profile, tmp_path):
@@ -258,3 +276,4 @@ def test_with_the_x_server_gone_for_good_the_exhibit_plays_on_without_a_picture(
     cur = _state(run)["current"]
     assert cur["entry"] == "tour" and cur["started_utc"] == TOUR_UTC and cur["cue_index"] == 1, cur
     _no_restart(run, err)
+    assert _health(run) == ("degraded", ("window:0",)), _health(run)   # no picture: said so
