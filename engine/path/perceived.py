@@ -19,6 +19,11 @@ seen as a dot does not slow the flight; Mackinlay's target distance is a surface
 but at most ``FADE_CAP`` times the surface distance, so that deep space is crossed fast but in
 many frames, not in one. Between two points low over one body (``SAME_BODY_FACTOR``) the level
 stretch, where ``h`` hardly changes and nothing looms, counts less (``LEVEL_WEIGHT``).
+On a single ``Comfort`` flight ``h`` is also held to at most ``BEARING_RATE x d / sin a`` for
+each point the view looks at (:func:`looked_at_m`; d its distance, a the angle between the travel
+and the line to it), so a point passed sideways far beyond every surface (a bend round JWST 1e9 m
+out, at ``FADE_CAP`` x the Earth's distance) does not sweep its bearing across the view faster
+than a body seen large would (:func:`bearing_limited_m`).
 
 Numerics: ``P`` is tabulated on a grid of arc lengths (geometric towards both ends, even in the
 middle), the first half from the start and the second half *from the end* (remaining distance),
@@ -37,8 +42,9 @@ import numpy.typing as npt
 from scipy.interpolate import CubicHermiteSpline, PchipInterpolator
 from scipy.special import logsumexp
 
+from domepilot.engine import easing
 from domepilot.engine.path.speed import TransferFunction
-from domepilot.engine.path.waypoints import Waypoint
+from domepilot.engine.path.waypoints import PROXIMITY_FACTOR, Waypoint
 
 if TYPE_CHECKING:  # segment imports this module
     from domepilot.engine.path.segment import Segment
@@ -145,6 +151,10 @@ class PerceivedDistance:
         extra = np.asarray(extra_s if extra_s is not None else [], float)
         self.level_weight = LEVEL_WEIGHT if _over_one_body(segment, centres, radii) else None
         self.ease = EASE if self.level_weight is None else LOW_EASE
+        # Low over one body the view looks at its centre and the site rises over the horizon as
+        # the camera comes down, which the size change paces already: only the centre counts.
+        self.looks = (looked_at_m(segment.end, centres, radii, site=self.level_weight is None)
+                      if segment.geometry.bearing_paced else [])
         self._forward = _HalfTable(*self._grid(pos_s, half, h_start, extra[extra <= half], centres, radii))
         self._back = _HalfTable(*self._grid(pos_e, length - half, h_end, (length - extra)[extra > half],
                                             centres, radii))
@@ -170,7 +180,9 @@ class PerceivedDistance:
             parts += [e - near, e + near]
         if flybys:
             x = np.unique(np.clip(np.concatenate(parts), 0.0, span))
-        h = np.maximum(effective_distance_m(position(x), centres, radii), 1e-300)
+        points = position(x)
+        h = np.maximum(effective_distance_m(points, centres, radii), 1e-300)
+        h = bearing_limited_m(h, points, x, self.looks)
         if self.level_weight is not None and len(x) > 2:
             # d ln h / dP = dh/ds: climbing or descending it is ~1 and the size change is the
             # perceived rate; flying level it is ~0 and nothing looms, so the level stretch is
@@ -209,6 +221,57 @@ class PerceivedDistance:
         return out
 
 
+def looked_at_m(end: Waypoint, centres: FloatArray, radii: FloatArray,
+                site: bool = True) -> list[tuple[FloatArray, FloatArray | None]]:
+    """What the view looks at over the flight: (point, world m; the outward normal of the horizon
+    it is seen above, or None where it is always in sight). The end node's centre; where the end
+    node lies within ``PROXIMITY_FACTOR`` radii of a larger body of ``centres``, ``radii`` (a site
+    on its planet, a moon by its planet) also that body's centre, which the ``Comfort`` view looks
+    at over the middle of the flight, and the end node counts only while it is above the horizon
+    of its tangent plane facing away from that body (hidden behind the planet, it is not seen),
+    and not at all without ``site``."""
+    node = np.asarray(end.node_position_m, float)
+    if len(radii) == 0:
+        return [(node, None)]
+    d = np.linalg.norm(centres - node, axis=1)
+    ok = (radii > end.node_radius_m) & (d < PROXIMITY_FACTOR * radii) & (d > 1e-6 * np.maximum(radii, 1.0))
+    if not np.any(ok):
+        return [(node, None)]
+    k = int(np.argmax(np.where(ok, radii, -np.inf)))
+    centre = np.asarray(centres[k], float)
+    return [(centre, None), (node, (node - centre) / d[k])] if site else [(centre, None)]
+
+
+def bearing_limited_m(h: FloatArray, points_m: FloatArray, x_m: FloatArray,
+                      looks: list[tuple[FloatArray, FloatArray | None]]) -> FloatArray:
+    """``h`` (m) at the curve points ``points_m`` (world m, at arc lengths ``x_m``), held by a soft
+    minimum to at most ``BEARING_RATE`` x d / sin(a) for each looked-at point of ``looks``
+    (:func:`looked_at_m`; d its distance, a the angle between the travel and the line to it):
+    one unit of perceived distance turns its bearing by at most ``BEARING_RATE`` radians. A point
+    with a horizon counts in full once the camera is ``HORIZON_SIN`` (a sine) above it, not at
+    all below it, smoothly between."""
+    if len(x_m) < 3:
+        return h
+    tangent = np.gradient(points_m, x_m, axis=0)
+    tangent = tangent / np.maximum(np.linalg.norm(tangent, axis=1, keepdims=True), 1e-300)
+    total = np.zeros(len(h))
+    for look, normal in looks:
+        to = look[None, :] - points_m
+        d = np.maximum(np.linalg.norm(to, axis=1), 1e-300)
+        side = np.linalg.norm(np.cross(tangent, to), axis=1)          # d sin(a)
+        ratio = np.minimum(h * side / (BEARING_RATE * d * d), 1e30)
+        if normal is not None:
+            above = -(to @ normal) / d                                  # sine of the camera's elevation
+            ratio = ratio * easing.smootherstep_array(above / HORIZON_SIN)
+        total += ratio ** SOFTMIN_POWER
+    out: FloatArray = h / (1.0 + total) ** (1.0 / SOFTMIN_POWER)
+    return out
+
+
+HORIZON_SIN = 0.1          # a looked-at site counts in full this far (a sine) above its horizon
+BEARING_RATE = 0.5         # rad of a looked-at point's bearing per unit of perceived distance, at most: a
+                           # body's centre passed sideways one radius above its surface (1 left three of
+                           # five flights to JWST capped at 6 x; bench/flight_properties.py seed 2026, 99)
 FLYBY_FACTOR = 30.0        # a body passed within this x the grid's spacing there gets its own grid
                            # (a dip in h wider than that is resolved already)
 _REFINE_STEPS = 3

@@ -159,3 +159,34 @@ def test_a_chord_leave_low_over_a_body_climbs_off_it(scene):
     height = np.linalg.norm(pos - sc.position("Moon"), axis=1) - sc.node("Moon").radius_m
     k = int(np.searchsorted(travelled, 2e4))
     assert height[k] / travelled[k] > 0.1
+
+
+# A 3.1 m probe 36 m over Mars, the camera 369 m from it, to JWST on the unidirectional dome
+# (bench seed 2026). JWST's end view lies on its Sun-lit side, 76 degrees round from the side the
+# camera comes from, so the curve bends round JWST 1e9-1e10 m out; at the perceived speed of deep
+# space (h up to FADE_CAP x the surface distance of the Earth, 1.7e9 m from JWST) JWST's bearing
+# swept at up to 29 deg/s: 22 / 15 deg/s and 45 / 20 deg/s^2 at the 6 x cap, 9.26 x needed.
+MARS_JWST = Case("Mars", 1.0427156627325769e-05, (-0.5780009842548159, 0.16279534913547408, 0.7996327510178176),
+                 3.0577209668437444, (0.7610476555359571, -0.21256964241757936, 0.6128789547093992),
+                 369.051379739067, "JWST", "dome-unidirectional")
+
+
+def test_a_bend_round_a_far_target_is_flown_slowly_enough_for_its_bearing(scene):
+    from domepilot.engine.path.perceived import BEARING_RATE
+
+    sc, problems, path = flown(scene, MARS_JWST)
+    assert problems == []
+    seg = path.segments[0]
+    assert seg.duration_s / seg.thesis_duration_s < 4.5     # measured 3.79
+    # JWST's bearing turns at most BEARING_RATE radians per unit of perceived distance, where the
+    # curve bends round it (sampled densely over the pass, 1e12 .. 1e8 m from JWST).
+    t = np.linspace(0.0, seg.duration_s, 200001)
+    pos = path.sample(t).position
+    gap = np.linalg.norm(pos - sc.position("JWST"), axis=1)
+    keep = (gap < 1e12) & (gap > 1e8)
+    assert keep.sum() > 1000
+    to = (sc.position("JWST") - pos) / gap[:, None]
+    bearing = np.arctan2(np.linalg.norm(np.cross(to[1:], to[:-1]), axis=1), np.sum(to[1:] * to[:-1], axis=1))
+    perceived = seg.perceived.total * seg.speed.progress(t)
+    per_p = bearing / np.maximum(np.diff(perceived), 1e-300)
+    assert np.max(per_p[keep[1:] & keep[:-1]]) <= 1.01 * BEARING_RATE

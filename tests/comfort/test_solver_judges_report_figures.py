@@ -1,6 +1,9 @@
 """The duration solver judges a flight by the figures the report prints (bench/flight_properties.py,
 seed 99): a kink in the view's turn read 24.7 deg/s^2 on the solver's 2,049 samples and 26.5 on
-the report's 60 Hz ones (25 allowed), so the flight was not lengthened at all."""
+the report's 60 Hz ones (25 allowed), so the flight was not lengthened at all. The peak was the
+view following Callisto's bearing; since the perceived speed holds the target's bearing rate
+(engine.path.perceived.BEARING_RATE) the flight has no such peak (15.9 deg/s^2 at its default
+duration, both samplings), so the test flies it with that rule off, as it was found."""
 
 import sys
 from pathlib import Path
@@ -20,7 +23,10 @@ def unit(v):
     return tuple(float(x) for x in v / np.linalg.norm(v))
 
 
-def test_a_narrow_peak_the_dense_samples_miss_lengthens_the_flight(scene):
+def test_a_narrow_peak_the_dense_samples_miss_lengthens_the_flight(scene, monkeypatch):
+    import domepilot.engine.path.perceived as perceived
+
+    monkeypatch.setattr(perceived, "BEARING_RATE", np.inf)
     # A 2.2 m probe 0.018 radii above Callisto, the camera 65 m from it, to Callisto on hmd.
     case = Case("Callisto", 0.018331277842907223, unit([0.20453, -0.15870, -0.96591]), 2.2290330531067473,
                 unit([-0.66743, -0.22003, -0.71142]), 65.32171157272164, "Callisto", "hmd")

@@ -78,6 +78,8 @@ class CurveGeometry:
     orientation: OrientationModel
     knot_mask: np.ndarray                                # which points the curve passes through
     perceived_speed: bool = False                        # speed proportional to the distance to surfaces
+    bearing_paced: bool = False                          # ... and held so the looked-at end's bearing turns
+                                                         # at most BEARING_RATE per unit (engine.path.perceived)
     repairs: tuple[str, ...] = ()                                  # what the collision repair changed (report)
     clearance: dict[str, Any] | None = None                        # proved clearance figures (report)
     waypoint_mask: np.ndarray | None = None              # knots that are start / waypoints / end

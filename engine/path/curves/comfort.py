@@ -281,7 +281,7 @@ class Comfort(Curve):
                      "clearance_factor": ctx.clearance_factor}
         return CurveGeometry(pts, to_controls, orientation, np.ones(len(pts), dtype=bool),
                              perceived_speed=True, repairs=tuple(repairs), clearance=clearance,
-                             waypoint_mask=waypoint_mask)
+                             waypoint_mask=waypoint_mask, bearing_paced=not smooth)
 
     @staticmethod
     def _avoid_knot(ctx: CurveContext, ctrl: np.ndarray, v: Violation, required: np.ndarray) -> Knot:
