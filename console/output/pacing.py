@@ -1,14 +1,15 @@
 """Frame pacing for live outputs: each frame is drawn for the instant it will be shown.
 
 Frames are due on a grid of slots ``start + k / fps`` of the wall clock (monotonic). Before
-drawing, :meth:`LivePacer.next_instant` picks the first slot the frame can still make (one
-frame's measured render time ahead), and the runner is ticked for that instant, so the show
-clock follows the wall clock. When the machine falls behind, the slots it cannot make are
-skipped: frames are dropped, never time. With vsync the frame then waits for the slot after;
-without, it is drawn for the instant it will be ready and shown then (off the grid). A frame
-shown more than ``late_tolerance_s`` after its instant is late. Drops and late frames are counted and logged as ``frames`` events (at most
-one per ``report_every_s``) with how late the worst one was. Without vsync the present (the
-swap) is started its measured duration before the instant; ``quality`` (a
+drawing, :meth:`LivePacer.next_instant` picks the first slot the frame can still make (its
+measured time to the screen ahead: see :meth:`LivePacer._lead_time_s`), and the runner is
+ticked for that instant, so the show clock follows the wall clock. When the machine falls
+behind, the slots it cannot make are skipped: frames are dropped, never time. With vsync the
+frame then waits for the slot after; without, it is drawn for the instant it will be ready and
+shown then (off the grid). A frame shown more than ``late_tolerance_s`` after its instant is
+late. Drops and late frames are counted and logged as ``frames`` events (at most one per
+``report_every_s``) with how late the worst one was. Without vsync the present (the swap) is
+started its measured duration before the instant; ``quality`` (a
 console.output.quality.QualityGovernor) hears of every frame's timing.
 
 A loop may pick the next frame's instant *ahead*, while the frame before it is still being
@@ -61,6 +62,7 @@ class LivePacer:
     """Slots every ``1 / fps`` s of ``clock``; ``sleep`` waits (injectable for tests)."""
 
     KEEP_INTERVALS = 100_000
+    KEEP_CYCLES = 60
 
     def __init__(self, fps: float, *, clock: Callable[[], float] = time.monotonic,
                  sleep: Callable[[float], None] = time.sleep, events: Any = None,
@@ -83,6 +85,8 @@ class LivePacer:
         self._lead_s = 0.0              # picked ahead: estimated time from the pick to the
                                         # frame before it being ready
         self._pending: deque[_Pending] = deque()
+        self._cycles: deque[float] = deque(maxlen=self.KEEP_CYCLES)   # work + swap, s
+        self._presents: deque[float] = deque(maxlen=15)                # swaps, s
         self._last_shown_s: float | None = None
         self._report = {"late": 0, "dropped": 0, "max_late_s": 0.0}
         self._reported_at_s = self.start_s
@@ -103,8 +107,7 @@ class LivePacer:
             # When the frame before it will be on the screen: at its instant, or later where
             # what is left of it (this pick's own work, then its swap) takes longer.
             start = max(ahead_of, now + self._lead_s + swap_s)
-        # The mean work and twice its spread: a frame that varies is still ready in time.
-        earliest = start + self._work_s + 2.0 * self._work_spread_s + swap_s
+        earliest = start + self._lead_time_s(swap_s)
         slot = max(self._slot + 1, math.ceil((earliest - self.start_s) / self.dt_s - 1e-9))
         instant = self.instant(slot)
         if not self.vsync and self._slot >= 0 and slot > self._slot + 1:
@@ -121,6 +124,24 @@ class LivePacer:
         self._slot = slot
         self._pending.append(_Pending(instant, now, skipped, ahead_of is not None))
         return instant
+
+    def _lead_time_s(self, swap_s: float) -> float:
+        """How long after its work starts a frame is to be shown (s).
+
+        With vsync a frame not ready in time waits a whole refresh: the mean work and twice its
+        spread, so that a frame that varies is still ready. Without, a frame shown a little
+        after its instant is shown all the same, and only more than ``late_tolerance_s`` after
+        counts as late: the time a frame takes from its start to the screen (its work and its
+        swap, taken together: a long tick leaves the rasteriser more time, and the swap less to
+        wait) is aimed at three frames in four in time, and at no more than one in fifty late,
+        over the last :attr:`KEEP_CYCLES` frames (a single stall among them moves neither)."""
+        if self.vsync or len(self._cycles) < 8:
+            return self._work_s + 2.0 * self._work_spread_s + swap_s
+        ordered = sorted(self._cycles)
+        last = len(ordered) - 1
+        in_time = ordered[round(0.75 * last)]
+        not_late = ordered[round(0.98 * last)] - self.late_tolerance_s
+        return max(in_time, not_late)
 
     def _frame(self, instant_s: float) -> _Pending:
         """The pending frame of ``instant_s`` (frames are finished in the order picked)."""
@@ -175,7 +196,11 @@ class LivePacer:
             # but a big frame's copy to the X server is real (at 2048 px on llvmpipe it takes
             # longer than half a frame, the cap before, and every frame then counted late).
             present = min(present, 2.0 * self.dt_s)
-            self._present_s = present if first else 0.7 * self._present_s + 0.3 * present
+            # The swap is started its typical duration before the instant: the median of the
+            # last few (a moving average would stay high for frames after one stalled swap).
+            self._presents.append(present)
+            self._present_s = sorted(self._presents)[len(self._presents) // 2]
+            self._cycles.append(cost + present)
         self.stats.shown += 1
         if self._last_shown_s is not None and len(self.stats.frame_times_s) < self.KEEP_INTERVALS:
             self.stats.frame_times_s.append(now - self._last_shown_s)

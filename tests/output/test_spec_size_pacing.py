@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
 
 from domepilot.console.errors import ConsoleError
@@ -277,3 +278,21 @@ def test_pacer_ahead_without_enough_time_drops_slots_and_shows_frames_when_ready
     assert all(abs(g - 0.044) < 2e-3 for g in gaps)
     assert all(abs(t - i) < 0.5 / 30 for t, i in zip(shown[20:], instants[20:]))
     assert pacer.stats.dropped >= 40
+
+
+def test_pacer_without_vsync_aims_the_frame_at_its_usual_time_not_its_slowest():
+    # Frames of 14 ms and, one in three, 30 ms of work, plus a 2 ms swap: every one fits a
+    # 33.3 ms slot. Aiming each frame at its mean work and twice its spread (what vsync needs,
+    # where a frame that misses waits a refresh) puts the next frame past its slot after every
+    # slow frame; aiming at the usual time (three in four in time, none shown more than half a
+    # frame after its instant) keeps every slot.
+    rng = np.random.default_rng(7)
+    costs = [0.030 if rng.random() < 1 / 3 else 0.014 for _ in range(300)]
+    clock, log = FakeClock(), Log()
+    pacer = LivePacer(30.0, clock=clock, sleep=clock.sleep, events=log)
+    shown: list[float] = []
+    instants = _run(pacer, clock, costs, present_s=0.002, shown_at=shown)
+    assert pacer.stats.late == 0
+    assert pacer.stats.dropped <= 2                 # the first frames, before the estimate
+    assert all(abs(t - i) < 1e-3 for t, i in zip(shown[20:], instants[20:]))
+    assert abs(pacer.stats.fps - 30.0) < 0.1
