@@ -315,6 +315,18 @@ class OutputLayer:
             renderer.read(self._image)
             self._have_image = True
 
+    def stage(self, view: Any) -> None:
+        """Let the renderer work out on the CPU what drawing ``view`` will upload, ahead of
+        :meth:`draw` (engine.render.Renderer.stage); nothing where no renderer is up yet."""
+        renderer = self._renderer
+        if renderer is None or not isinstance(view, FrameView):
+            return
+        try:
+            renderer.stage(view)
+        except Exception:  # noqa: BLE001 - the draw works it out again and reports what fails
+            if self.strict:
+                raise
+
     def _draw_still(self, image: np.ndarray) -> None:
         """A still picture: into a texture in the window's context, and as the frame of the
         file and stream outputs."""
@@ -476,9 +488,12 @@ class RunnerOutput:
         return self.layer.quality
 
     def prepare(self, frame: Any) -> Any:
-        """The view of ``frame`` (CPU only, no GL: a loop may compute it while the frame before
-        is still being rasterised)."""
-        return frame_view(self.scene, frame)
+        """The view of ``frame`` and what the renderer will upload of it (CPU only, no GL: a
+        loop may compute it while the frame before is still being rasterised)."""
+        view = frame_view(self.scene, frame)
+        if view is not None:
+            self.layer.stage(view)
+        return view
 
     def draw(self, index: int, frame: Any, view: Any = _UNPREPARED) -> None:
         """Draw runner frame ``index``; ``view``: the view :meth:`prepare` made of it, if made."""

@@ -11,6 +11,7 @@ Rendering is deterministic: the output depends only on the settings and the view
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -61,6 +62,17 @@ def set_projector_uniforms(prog: Any, settings: RenderSettings) -> None:
     set_uniform(prog, "u_flip", (frame.flip_x, frame.flip_y))
 
 
+@dataclass(frozen=True)
+class _Rows:
+    """What a frame uploads, worked out on the CPU (engine.render.bodies, markers, deepsky)."""
+
+    bodies: tuple[np.ndarray, np.ndarray, np.ndarray, Any]
+    sprites: tuple[np.ndarray, np.ndarray]
+    galaxies: tuple[np.ndarray, np.ndarray]
+    markers: np.ndarray
+    lines: np.ndarray
+
+
 class Renderer:
     """Draws frames for one :class:`RenderSettings`. ``ctx``: a moderngl context or None (own one).
 
@@ -85,6 +97,7 @@ class Renderer:
         self._cube: Any = None           # CubeTarget; None for a perspective frame
         self._dirs: Any = None           # the final pass's direction table, if any
         self._gl_flush: Any = None       # glFlush of this renderer's context, once looked up
+        self._staged: tuple[FrameView, _Rows] | None = None   # stage(): a view and its rows
 
     # -- set-up ---------------------------------------------------------------------------------
 
@@ -342,12 +355,36 @@ class Renderer:
                 self._draw_scene(self._cube.faces[face], m, (1.0, 1.0), scale)
             self._resample(fade, into)
 
-    def _upload(self, view: FrameView, cam: np.ndarray) -> None:
+    def stage(self, view: FrameView) -> None:
+        """Work out on the CPU, without GL, what drawing ``view`` next will upload (bodies,
+        sprites, galaxies, markers, trails): a live loop does it while the frame before is still
+        being rasterised. Drawing any other view works it out then, as without this call."""
+        if not self._ready:
+            return                          # the first frame: the renderer is made at its draw
+        cam = np.asarray(view.camera_position_m, dtype=float)
+        if cam.shape == (3,) and np.all(np.isfinite(cam)):
+            self._staged = (view, self._rows(view, cam))
+
+    def _rows(self, view: FrameView, cam: np.ndarray) -> _Rows:
+        """The instance and vertex rows of ``view`` seen from ``cam`` (CPU only)."""
         s = self.settings
         pix = self.pixel_rad
         mapped = {b.id for b in view.bodies if b.surface not in ("sun", "star") and self._maps.maps(b.id).day}
-        small, large, rings, textured = body_instances(view.bodies, cam, view.sun_position_m,
-                                                       0.5 * s.min_body_px * pix, mapped)
+        bodies = body_instances(view.bodies, cam, view.sun_position_m, 0.5 * s.min_body_px * pix, mapped)
+        marker_px = s.marker_px * s.pixel_scale
+        markers = marker_rows(view.markers, cam, marker_px)
+        extra = debug_markers(view.debug, cam, marker_px * 1.2)
+        lines = trail_segments(view.trails, cam, s.line_alpha)
+        dbg = debug_segments(view.debug, cam)
+        return _Rows(bodies, sprite_rows(view.sprites, view.bodies, cam, pix),
+                     galaxy_rows(view.galaxies, cam, view.sun_position_m, pix),
+                     np.concatenate([markers, extra]) if len(extra) else markers,
+                     np.concatenate([lines, dbg]) if len(dbg) else lines)
+
+    def _upload(self, view: FrameView, cam: np.ndarray) -> None:
+        staged, self._staged = self._staged, None
+        frame_rows = staged[1] if staged is not None and staged[0] is view else self._rows(view, cam)
+        small, large, rings, textured = frame_rows.bodies
         self._bodies.upload(small, large, rings)
         self._bodies.upload_textured(textured)
         ringed = [b for b in view.bodies if b.rings_m is not None]
@@ -357,17 +394,12 @@ class Renderer:
             rings_m = ringed[0].rings_m
             assert ring_map is not None and rings_m is not None    # a ring texture comes from a ringed body's map
             set_uniform(self._bodies.ring_prog, "u_ring_tex_span", ring_texture_span(ring_map, *rings_m))
-        far, glow = sprite_rows(view.sprites, view.bodies, cam, pix)
+        far, glow = frame_rows.sprites
         self._sprites.upload("far", far)
         self._sprites.upload("glow", glow)
-        self._galaxies.upload(*galaxy_rows(view.galaxies, cam, view.sun_position_m, pix))
-        marker_px = s.marker_px * s.pixel_scale
-        markers = marker_rows(view.markers, cam, marker_px)
-        extra = debug_markers(view.debug, cam, marker_px * 1.2)
-        self._markers.upload(np.concatenate([markers, extra]) if len(extra) else markers)
-        lines = trail_segments(view.trails, cam, s.line_alpha)
-        dbg = debug_segments(view.debug, cam)
-        self._lines.upload(np.concatenate([lines, dbg]) if len(dbg) else lines)
+        self._galaxies.upload(*frame_rows.galaxies)
+        self._markers.upload(frame_rows.markers)
+        self._lines.upload(frame_rows.lines)
         self._draw_stars = bool(view.stars)
         if self._draw_stars:
             rows, changed = self._star_rows.rows(cam, np.asarray(view.sun_position_m, float))
