@@ -87,6 +87,7 @@ class LivePacer:
         self._pending: deque[_Pending] = deque()
         self._cycles: deque[float] = deque(maxlen=self.KEEP_CYCLES)   # work + swap, s
         self._presents: deque[float] = deque(maxlen=15)                # swaps, s
+        self._cycle_mean_s = 0.0        # moving average of work + swap
         self._last_shown_s: float | None = None
         self._report = {"late": 0, "dropped": 0, "max_late_s": 0.0}
         self._reported_at_s = self.start_s
@@ -134,14 +135,17 @@ class LivePacer:
         counts as late: the time a frame takes from its start to the screen (its work and its
         swap, taken together: a long tick leaves the rasteriser more time, and the swap less to
         wait) is aimed at three frames in four in time, and at no more than one in fifty late,
-        over the last :attr:`KEEP_CYCLES` frames (a single stall among them moves neither)."""
+        over the last :attr:`KEEP_CYCLES` frames (a single stall among them moves neither), and
+        at no less than its moving average (which follows a machine slowing down)."""
         if self.vsync or len(self._cycles) < 8:
             return self._work_s + 2.0 * self._work_spread_s + swap_s
         ordered = sorted(self._cycles)
         last = len(ordered) - 1
         in_time = ordered[round(0.75 * last)]
         not_late = ordered[round(0.98 * last)] - self.late_tolerance_s
-        return max(in_time, not_late)
+        # A moving average follows a machine slowing down (other work starting) within a few
+        # frames, where the quantiles of the last 60 would take a dozen late frames to move.
+        return max(in_time, not_late, self._cycle_mean_s)
 
     def _frame(self, instant_s: float) -> _Pending:
         """The pending frame of ``instant_s`` (frames are finished in the order picked)."""
@@ -201,6 +205,8 @@ class LivePacer:
             self._presents.append(present)
             self._present_s = sorted(self._presents)[len(self._presents) // 2]
             self._cycles.append(cost + present)
+            cycle = cost + present
+            self._cycle_mean_s = cycle if first else 0.7 * self._cycle_mean_s + 0.3 * cycle
         self.stats.shown += 1
         if self._last_shown_s is not None and len(self.stats.frame_times_s) < self.KEEP_INTERVALS:
             self.stats.frame_times_s.append(now - self._last_shown_s)

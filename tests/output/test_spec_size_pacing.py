@@ -296,3 +296,15 @@ def test_pacer_without_vsync_aims_the_frame_at_its_usual_time_not_its_slowest():
     assert pacer.stats.dropped <= 2                 # the first frames, before the estimate
     assert all(abs(t - i) < 1e-3 for t, i in zip(shown[20:], instants[20:]))
     assert abs(pacer.stats.fps - 30.0) < 0.1
+
+
+def test_pacer_without_vsync_follows_a_machine_slowing_down_within_a_few_frames():
+    # 14 ms frames, then other work starts and every frame takes 45 ms: a few frames are late
+    # at the step, then each is drawn for the instant it will be ready again.
+    clock = FakeClock()
+    pacer = LivePacer(30.0, clock=clock, sleep=clock.sleep)
+    shown: list[float] = []
+    instants = _run(pacer, clock, [0.014] * 100 + [0.045] * 100, present_s=0.002, shown_at=shown)
+    late = [k for k, (t, i) in enumerate(zip(shown, instants)) if t - i > 0.5 / 30]
+    assert all(100 <= k < 104 for k in late) and len(late) <= 3, late
+    assert all(abs(t - i) < 1e-3 for t, i in zip(shown[110:], instants[110:]))
