@@ -62,7 +62,7 @@ def set_projector_uniforms(prog: Any, settings: RenderSettings) -> None:
     set_uniform(prog, "u_flip", (frame.flip_x, frame.flip_y))
 
 
-@dataclass(frozen=True)
+@dataclass(eq=False)
 class _Rows:
     """What a frame uploads, worked out on the CPU (engine.render.bodies, markers, deepsky)."""
 
