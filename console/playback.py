@@ -129,6 +129,7 @@ def _live_loop(runner, stream, clock, lamps: LampState, pacer, *, events, on_fra
     overlap instead of taking turns. Commands reach the runner before each tick, as before."""
     started = clock()
     prepare = getattr(output, "prepare", None)
+    finish = getattr(output, "finish_drawing", None)
     instant = pacer.next_instant()
     _take_commands(runner, stream, clock, events, guard)
     frame = runner.tick(instant)
@@ -151,6 +152,8 @@ def _live_loop(runner, stream, clock, lamps: LampState, pacer, *, events, on_fra
             next_frame = runner.tick(next_instant)
             lamps.update(runner)
             next_view = prepare(next_frame) if prepare is not None else None
+        if finish is not None:
+            finish()          # the rasterising left (without vsync) counts as the frame's work
         pacer.wait_until(instant)
         if output is not None:
             output.present()

@@ -410,6 +410,23 @@ class OutputLayer:
         stderr when ``progress``. Returns the number of frames shown."""
         return run_frames(frames, lambda i: self.show(i, view_for_index(i)), progress, label)
 
+    def finish_drawing(self) -> None:
+        """Without vsync, wait until the frame ``draw`` drew into the window is rasterised
+        (glFinish): the pacer then counts that time as the frame's work, and the swap it
+        starts ahead of the frame's instant is only the copy. With vsync, or where the frame is
+        read back anyway, nothing: the swap (or the read) waits itself."""
+        window = self.window
+        if (window is None or window.vsync or self._drawn is None or self._have_image
+                or self._drawn_ctx is not window.ctx):
+            return
+        try:
+            with window.ctx:
+                window.ctx.finish()
+        except Exception as exc:  # noqa: BLE001 - a lost context is the window's fault
+            if self.strict:
+                raise
+            self._fault(self._slot_of(window), OutputError(f"finishing the frame failed: {exc}"))
+
     def grab_screen(self, path: str) -> bool:
         """Save the X screen under the window (False where no window is up)."""
         window = self.window
@@ -499,6 +516,9 @@ class RunnerOutput:
         """Draw runner frame ``index``; ``view``: the view :meth:`prepare` made of it, if made."""
         self._index = index
         self.layer.draw(index, frame_view(self.scene, frame) if view is _UNPREPARED else view)
+
+    def finish_drawing(self) -> None:
+        self.layer.finish_drawing()
 
     def present(self) -> None:
         self.layer.present()

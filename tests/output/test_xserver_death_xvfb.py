@@ -154,18 +154,26 @@ def test_the_x_server_dying_mid_show_and_coming_back_leaves_the_show_going(profi
     reader = imageio_ffmpeg.read_frames(str(video), pix_fmt="rgb24")
     next(reader)
     assert sum(1 for _ in reader) == played
-    # The window is back on the new server with the frame of that instant: the first screenshot
-    # after the outage (frames with no window up were skipped) is `render`'s frame.
+    # The window is back on the new server with the frame of that instant: the screenshots after
+    # the outage (frames with no window up were skipped) are `render`'s frames. The first lit
+    # one is compared (the camera may be looking at empty, black space just then).
     missing = [n for n in wanted if n < played and not (shots / f"{n}.png").exists()]
     assert missing, "no screenshot frame fell in the outage"
-    after = min(n for n in wanted if n > max(missing) and (shots / f"{n}.png").exists())
+    first = min(n for n in wanted if n > max(missing) and (shots / f"{n}.png").exists())
     out = tmp_path / "render"
+    last = min(first + 120, played - 3)
     done = domepilot("render", SHOW, "--profile", str(profile), "--out", str(out),
-                     "--frames", f"{after}:{after + 3}", "--no-progress")
+                     "--frames", f"{first}:{last + 3}", "--no-progress")
     assert done.returncode == 0, done.stderr
+    shown = [n for n in wanted if first <= n <= last and (shots / f"{n}.png").exists()]
+    lit = [n for n in shown if _png(out / f"frame_{n:06d}.png").mean() > 1.0]
+    assert lit, f"render draws only black frames {first}..{last}"
+    for n in shown[:shown.index(lit[0]) + 1]:          # black ones on the screen too, then the lit
+        same = np.abs(_png(shots / f"{n}.png") - _png(out / f"frame_{n:06d}.png"))
+        assert same.mean() < 0.05 and np.percentile(same, 99.9) <= 2, n
+    after = lit[0]
     screen = _png(shots / f"{after}.png")
     same = np.abs(screen - _png(out / f"frame_{after:06d}.png"))
-    assert same.mean() < 0.05 and np.percentile(same, 99.9) <= 2, after
     assert np.abs(screen - _png(out / f"frame_{after + 2:06d}.png")).mean() > 5 * max(same.mean(), 0.01)
     assert screen.mean() > 1.0
 
