@@ -20,7 +20,6 @@ import datetime as dt
 import json
 import os
 import re
-import signal
 import subprocess
 import sys
 import time
@@ -29,7 +28,13 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from tests.output.xhelpers import dome_profile, need, quiet_display_number, start_xvfb
+from tests.output.xhelpers import (
+    kill_server,
+    profile_file,
+    quiet_display_number,
+    start_xvfb,
+    stop_server,
+)
 
 pytestmark = pytest.mark.slow
 
@@ -44,7 +49,7 @@ GONE_UNTIL = "2026-12-19T10:00:40"
 TOUR_UTC = "2026-12-19T09:00:00Z"
 SPEED = 2.0
 # 10 fps: frames cheap enough for llvmpipe on two cores next to the test's screen grabs.
-PROFILE = dome_profile(SIZE_PX, fps=10)
+FPS = 10
 LINE = re.compile(r"^(\d{4}-\d\d-\d\d \d\d:\d\d:\d\d,\d{3}) (\w+)\s+(\S+): (.*)$")
 RETRY = re.compile(r"\(retry in ([0-9.]+) s\)$")
 # What the supervisor and the player say about the schedule (not the output's own lines).
@@ -57,18 +62,7 @@ def profile(tmp_path_factory) -> Path:
     pytest.importorskip("pygame")
     from PIL import ImageGrab  # noqa: F401 - the screen is read with it
 
-    from domepilot.console.output import xlink
-    from domepilot.engine.errors import RenderError
-    from domepilot.engine.render.context import open_context
-
-    try:
-        open_context().release()
-    except RenderError as exc:
-        need(False, f"no OpenGL: {exc}")
-    need(xlink.unsupported() is None, f"the X server's death cannot be outlived here: {xlink.unsupported()}")
-    path = tmp_path_factory.mktemp("profile") / "dome128.toml"
-    path.write_text(PROFILE)
-    return path
+    return profile_file(tmp_path_factory.mktemp("profile"), SIZE_PX, FPS, outlives_x=True)
 
 
 def _exhibit(profile: Path, where: Path, env: dict | None, *outputs: str, until: str = UNTIL) -> subprocess.Popen:
@@ -142,21 +136,6 @@ def _lit(display: str) -> float:
         return 0.0
 
 
-def _kill(proc: subprocess.Popen) -> None:
-    if proc.poll() is None:
-        proc.send_signal(signal.SIGKILL)     # a crash: no goodbye to the clients
-    proc.wait(timeout=10)
-
-
-def _stop(proc: subprocess.Popen, number: int) -> None:
-    """End the test's server; a killed one leaves its lock and socket behind: removed."""
-    if proc.poll() is None:
-        proc.terminate()
-    proc.wait(timeout=10)
-    for leftover in (Path(f"/tmp/.X{number}-lock"), Path(f"/tmp/.X11-unix/X{number}")):
-        leftover.unlink(missing_ok=True)
-
-
 def _headless_env() -> dict:
     env = dict(os.environ)
     env.pop("DISPLAY", None)
@@ -191,7 +170,7 @@ def test_the_x_server_dying_under_the_exhibit_and_coming_back(profile, tmp_path)
         _wait(lambda: _has(run, "output window:0 opened") and _has(run, "dome idle"), "the idle", proc)
         _wait(lambda: _lit(display) > 1.0, "the idle orbit on the screen", proc, 20)
         lit_before = _lit(display)
-        _kill(server)
+        kill_server(server)
         _wait(lambda: _has(run, "output window:0 lost"), "the loss", proc)
         # Each health.json written while the window is down (at least one: the outage lasts
         # longer than the 2.5 s of real time between two).
@@ -213,7 +192,7 @@ def test_the_x_server_dying_under_the_exhibit_and_coming_back(profile, tmp_path)
     finally:
         if proc.poll() is None:
             proc.kill()
-        _stop(server, number)
+        stop_server(server, number)
     _, ref_err = reference.communicate(timeout=120)
     assert reference.returncode == 0, ref_err
     assert proc.returncode == 0, err                 # on to --until, ended as --until ends it
@@ -254,12 +233,12 @@ def test_with_the_x_server_gone_for_good_the_exhibit_plays_on_without_a_picture(
     try:
         _wait(lambda: _has(run, "output window:0 opened") and _has(run, "dome idle"), "the idle", proc)
         time.sleep(0.5)
-        _kill(server)
+        kill_server(server)
         _, err = proc.communicate(timeout=120)
     finally:
         if proc.poll() is None:
             proc.kill()
-        _stop(server, number)
+        stop_server(server, number)
     assert proc.returncode == 0, err
     window = _window(run)
     statuses = [what.split(":", 1)[0].split(" ")[0] for _, what in window]

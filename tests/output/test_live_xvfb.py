@@ -19,29 +19,20 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from tests.output.xhelpers import close_top_windows, dome_profile, domepilot, need, xvfb
+from tests.output.xhelpers import close_top_windows, domepilot, profile_file, xvfb
 
 pytestmark = pytest.mark.slow
 
 SIZE_PX = 256
 SHOW = "thesis_example"
 AUTO_GO = "virtual://live?auto=standby&after_s=0"
-PROFILE = dome_profile(SIZE_PX, fps=30)
+FPS = 30
 
 
 @pytest.fixture(scope="module")
 def profile(tmp_path_factory) -> Path:
     pytest.importorskip("moderngl")
-    from domepilot.engine.errors import RenderError
-    from domepilot.engine.render.context import open_context
-
-    try:
-        open_context().release()
-    except RenderError as exc:
-        need(False, f"no OpenGL: {exc}")
-    path = tmp_path_factory.mktemp("profile") / "dome256.toml"
-    path.write_text(PROFILE)
-    return path
+    return profile_file(tmp_path_factory.mktemp("profile"), SIZE_PX, FPS)
 
 
 @pytest.fixture(scope="module")

@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import json
 import os
-import signal
 import subprocess
 import sys
 import time
@@ -22,7 +21,14 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from tests.output.xhelpers import dome_profile, domepilot, need, quiet_display_number, start_xvfb
+from tests.output.xhelpers import (
+    domepilot,
+    kill_server,
+    profile_file,
+    quiet_display_number,
+    start_xvfb,
+    stop_server,
+)
 
 pytestmark = pytest.mark.slow
 
@@ -30,25 +36,14 @@ SIZE_PX = 128
 SHOW = "thesis_example"
 AUTO_GO = "virtual://live?auto=standby&after_s=0"
 # 10 fps: the whole show (80 s) is some 800 frames, cheap enough to play to its end.
-PROFILE = dome_profile(SIZE_PX, fps=10)
+FPS = 10
 
 
 @pytest.fixture(scope="module")
 def profile(tmp_path_factory) -> Path:
     pytest.importorskip("pygame")
     pytest.importorskip("imageio_ffmpeg")
-    from domepilot.console.output import xlink
-    from domepilot.engine.errors import RenderError
-    from domepilot.engine.render.context import open_context
-
-    try:
-        open_context().release()
-    except RenderError as exc:
-        need(False, f"no OpenGL: {exc}")
-    need(xlink.unsupported() is None, f"the X server's death cannot be outlived here: {xlink.unsupported()}")
-    path = tmp_path_factory.mktemp("profile") / "dome128.toml"
-    path.write_text(PROFILE)
-    return path
+    return profile_file(tmp_path_factory.mktemp("profile"), SIZE_PX, FPS, outlives_x=True)
 
 
 def _events(path: Path) -> list[dict]:
@@ -83,21 +78,6 @@ def _png(path: Path) -> np.ndarray:
     return np.asarray(Image.open(path).convert("RGB")).astype(int)
 
 
-def _kill(proc: subprocess.Popen) -> None:
-    if proc.poll() is None:
-        proc.send_signal(signal.SIGKILL)     # a crash: no goodbye to the clients
-    proc.wait(timeout=10)
-
-
-def _stop(proc: subprocess.Popen, number: int) -> None:
-    """End the test's server; a killed one leaves its lock and socket behind: removed."""
-    if proc.poll() is None:
-        proc.terminate()
-    proc.wait(timeout=10)
-    for leftover in (Path(f"/tmp/.X{number}-lock"), Path(f"/tmp/.X11-unix/X{number}")):
-        leftover.unlink(missing_ok=True)
-
-
 def test_the_x_server_dying_mid_show_and_coming_back_leaves_the_show_going(profile, tmp_path):
     reference = tmp_path / "reference.jsonl"
     done = domepilot("play", SHOW, "--profile", str(profile), "--controller", AUTO_GO, "--fast",
@@ -120,7 +100,7 @@ def test_the_x_server_dying_mid_show_and_coming_back_leaves_the_show_going(profi
     try:
         _wait(lambda: _has(events, lambda r: r.get("to") == "flying"), "the flight", proc)
         time.sleep(1.0)
-        _kill(server)
+        kill_server(server)
         _wait(lambda: _has(events, lambda r: r.get("status") == "lost"), "the loss", proc, 60)
         # The display is gone: reopening fails, with backoff, and the show goes on.
         _wait(lambda: _has(events, lambda r: r.get("status") == "reopen_failed"), "a failed reopen", proc, 60)
@@ -131,7 +111,7 @@ def test_the_x_server_dying_mid_show_and_coming_back_leaves_the_show_going(profi
     finally:
         if proc.poll() is None:
             proc.kill()
-        _stop(server, number)
+        stop_server(server, number)
     assert proc.returncode == 0, err                       # the show ran to its end
     log = _events(events)
     assert _states(log) == _states(_events(reference))     # the same cues, in the same order
@@ -178,7 +158,7 @@ def test_the_x_server_dying_mid_show_and_coming_back_leaves_the_show_going(profi
     assert screen.mean() > 1.0
 
 
-def test_with_the_x_server_gone_for_good_the_show_goes_on_headless_until_stop(profile, tmp_path):
+def test_with_the_x_server_gone_for_good_the_show_goes_on_headless_untilstop_server(profile, tmp_path):
     script = tmp_path / "box.toml"
     script.write_text('[[press]]\non_state = "standby"\nafter_s = 0.0\ncommand = "go"\ntimes = 1\n'
                       '[[press]]\nat_s = 9.0\ncommand = "stop"\n')
@@ -194,12 +174,12 @@ def test_with_the_x_server_gone_for_good_the_show_goes_on_headless_until_stop(pr
     try:
         _wait(lambda: _has(events, lambda r: r.get("to") == "flying"), "the flight", proc)
         time.sleep(0.5)
-        _kill(server)
+        kill_server(server)
         _, err = proc.communicate(timeout=120)
     finally:
         if proc.poll() is None:
             proc.kill()
-        _stop(server, number)
+        stop_server(server, number)
     log = _events(events)
     window = _window(log)
     statuses = [r["status"] for r in window]

@@ -10,10 +10,12 @@ from __future__ import annotations
 import ctypes
 import os
 import shutil
+import signal
 import subprocess
 import sys
 from collections.abc import Iterator
 from contextlib import contextmanager
+from pathlib import Path
 
 import pytest
 
@@ -139,3 +141,38 @@ def domepilot(*args: str, env: dict | None = None, timeout_s: float = 240.0) -> 
     """`python -m domepilot ARGS` in a fresh process, its output captured as text."""
     return subprocess.run([sys.executable, "-m", "domepilot", *args], capture_output=True, text=True,
                           env=env, timeout=timeout_s)
+
+
+def profile_file(folder: Path, size_px: int, fps: int, *, outlives_x: bool = False) -> Path:
+    """The :func:`dome_profile` as a file in ``folder``, once OpenGL (and, with ``outlives_x``,
+    the window's way of outliving the X server, console.output.xlink) is known to be here."""
+    from domepilot.engine.errors import RenderError
+    from domepilot.engine.render.context import open_context
+
+    try:
+        open_context().release()
+    except RenderError as exc:
+        need(False, f"no OpenGL: {exc}")
+    if outlives_x:
+        from domepilot.console.output import xlink
+
+        need(xlink.unsupported() is None, f"the X server's death cannot be outlived here: {xlink.unsupported()}")
+    path = folder / f"dome{size_px}.toml"
+    path.write_text(dome_profile(size_px, fps))
+    return path
+
+
+def kill_server(proc: subprocess.Popen) -> None:
+    """SIGKILL the X server: a crash, no goodbye to the clients."""
+    if proc.poll() is None:
+        proc.send_signal(signal.SIGKILL)
+    proc.wait(timeout=10)
+
+
+def stop_server(proc: subprocess.Popen, number: int) -> None:
+    """End a test's server; a killed one leaves its lock and socket behind: removed."""
+    if proc.poll() is None:
+        proc.terminate()
+    proc.wait(timeout=10)
+    for leftover in (Path(f"/tmp/.X{number}-lock"), Path(f"/tmp/.X11-unix/X{number}")):
+        leftover.unlink(missing_ok=True)
