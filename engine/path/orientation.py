@@ -301,13 +301,17 @@ ARRIVE_NEAR_BIG_FRACTION = 0.3
 # whips near the up pole (the issue measured Europa -> Callisto at 22.6 deg/s about the view
 # axis). Within POLE_FREE_DEG of either pole the camera's up is free: over each stretch of the
 # flight that comes this close, the level frame's turn about the view axis is spread evenly in
-# time (the shorter way round; an even spread has the lowest peak for a given turn), fully
-# within POLE_FULL_DEG and blended into the level horizon towards POLE_FREE_DEG. Measured with
+# time (the shorter way round; an even spread has the lowest peak for a given turn), over the
+# whole stretch but its ramps (SPREAD_RAMP) and at least with the pole weight, which is full
+# within POLE_FULL_DEG and falls to the level horizon at POLE_FREE_DEG. Measured with
 # bench/scenarios.py (Comfort, both dome profiles, 43 scenarios): 45 / 80 degrees left 37 / 38
 # flights within 1.5 x the thesis duration, 60 / 85 leaves 40 / 40, every limit met in each.
 POLE_FULL_DEG = 60.0
 POLE_FREE_DEG = 85.0
 TWIST_SAMPLES = 1025          # the up near the poles is tabulated at this many time fractions (PoleUp)
+# Over each stretch near a pole the level frame's turn is spread over the whole stretch, ramped in
+# and out over this fraction of its duration at each end (_spread_weight).
+SPREAD_RAMP = 0.15
 
 
 class ComfortOrientation(OrientationModel):
@@ -590,9 +594,11 @@ def pole_up(taus: np.ndarray, fwd: np.ndarray, up: np.ndarray) -> PoleUp | None:
     The level frame (a look-at with ``up``) turns about the view axis by ``sigma`` from one knot
     to the next: the angle from the previous knot's level up, carried along the view's short arc,
     to this knot's. Over each stretch of the flight where the pole weight ``g`` is positive the
-    twist adds ``g (c - sigma)`` per interval, so the image turns by ``(1 - g) sigma + g c``: the
+    twist adds ``w (c - sigma)`` per interval, so the image turns by ``(1 - w) sigma + w c``: the
     level frame's turn spread evenly by ``c``, chosen so that the stretch's twist sums to whole
     turns (the shorter way round): the up is back on the level horizon where the stretch ends.
+    The weight ``w`` (:func:`_spread_weight`) is 1 over the stretch but its ramps in time at both
+    ends, and never less than ``g``.
     """
     taus = np.asarray(taus, dtype=float)
     g = _pole_weight(fwd, up)
@@ -606,7 +612,7 @@ def pole_up(taus: np.ndarray, fwd: np.ndarray, up: np.ndarray) -> PoleUp | None:
     on = gc > 0.0
     edges = np.flatnonzero(np.diff(np.concatenate([[0], on.astype(int), [0]])))
     for i0, i1 in zip(edges[::2], edges[1::2]):
-        w, sg = gc[i0:i1], sigma[i0:i1]
+        w, sg = _spread_weight(taus[i0:i1 + 1], g[i0:i1 + 1]), sigma[i0:i1]
         turn = float(np.sum(w * sg))
         whole = round(turn / (2.0 * np.pi))
         c = (turn - 2.0 * np.pi * whole) / float(np.sum(w))
@@ -618,6 +624,31 @@ def pole_up(taus: np.ndarray, fwd: np.ndarray, up: np.ndarray) -> PoleUp | None:
     knot_up = np.where((phi == 0.0)[:, None], level, _turn_about(level, fwd, phi))
     near = g >= 1.0
     return PoleUp(taus, twist, np.array(fwd, dtype=float), knot_up, near[:-1] | near[1:])
+
+
+def _spread_weight(taus: FloatArray, g: FloatArray) -> FloatArray:
+    """Weights (m,) with which the twist of one stretch near a pole is spread over its ``m``
+    intervals (knots ``taus`` (m + 1,) and their pole weights ``g`` (m + 1,)): the larger of the
+    intervals' pole weight and a ramp in time, 0 at both ends of the stretch and 1 from
+    ``SPREAD_RAMP`` of its duration in (smootherstep). An interval with a knot in the level band
+    (``g`` = 0: where the stretch enters or leaves it) keeps its pole weight, so that the horizon
+    is as level there as before.
+
+    Weighted by the pole weight alone, the turn went to the few intervals within
+    ``POLE_FULL_DEG`` of the pole, however long the stretch: a view rising to 17 degrees from the
+    pole for a third of the flight spun the image by the level frame's 2.4 rad over the eighth of
+    the flight that came that close (a probe over Titan -> Apollo 11: 3.01 / 3 deg/s at the 6 x
+    cap). The ramp spreads it over the whole stretch, and where it ends the up is level again.
+    """
+    gc = 0.5 * (g[:-1] + g[1:])
+    span = float(taus[-1] - taus[0])
+    if span <= 0.0:
+        return gc
+    mid = 0.5 * (taus[:-1] + taus[1:])
+    ramp = easing.smootherstep_array(np.minimum(mid - taus[0], taus[-1] - mid) / (SPREAD_RAMP * span))
+    inner = (g[:-1] > 0.0) & (g[1:] > 0.0)
+    weight: FloatArray = np.where(inner, np.maximum(gc, ramp), gc)
+    return weight
 
 
 def _reduced(phi: _Phi) -> _Phi:

@@ -122,6 +122,29 @@ def test_an_end_view_near_the_pole_turns_to_it_over_a_longer_arrival(scene):
     assert path.quality()["max_spin_deg_s"] <= load_profile("hmd").max_spin_deg_s
 
 
+def test_a_view_rising_near_the_pole_spreads_the_up_s_turn_over_the_whole_stretch(scene):
+    # A 2.8 m probe just over Titan -> Apollo 11 on the tilted dome (bench seed 1): 2.9 to 1.3
+    # Moon radii out the view rises to 17 degrees from the up reference's pole, within 85 degrees
+    # of it for a third of the flight, within 60 for an eighth. The level frame's 2.4 rad turn
+    # there, spread by the pole weight alone, went to that eighth: spin 3.01 / 3 deg/s at the 6 x
+    # cap (6.21 x needed), the view's angular speed 6.2 / 15. Spread over the whole stretch
+    # (ramped in and out in time) it meets every limit at 3.23 x.
+    from domepilot.engine.profile import load_profile
+
+    case = Case("Titan", 0.000772640, (-0.171336, -0.782935, 0.598044), 2.75910,
+                (0.540961, -0.183528, 0.820779), 43.2385, "Apollo11", "dome-unidirectional")
+    _, problems, path = flown(scene, case)
+    assert problems == []
+    seg = path.segments[0]
+    assert not seg.comfort.get("capped", False)
+    assert seg.duration_s / seg.thesis_duration_s < 4.0     # measured 3.23
+    q = path.quality()
+    assert 2.0 < q["max_spin_deg_s"] <= load_profile("dome-unidirectional").max_spin_deg_s
+    # Level wherever the view is in the level band: where the stretch leaves it, the last knot's
+    # twist is interpolated down to whole turns, a tilt of 6e-8 degrees (measured 4e-7 deg/s).
+    assert q["max_roll_rate_deg_s"] < 1e-5
+
+
 def test_leaving_a_probe_on_its_far_side_from_the_target_does_not_pass_through_it(scene):
     # A 4.7 m probe 18 km over Phobos, the camera 4.4 m off its surface on the side away from
     # Phobos, to Phobos's default view (bench seed 14, after Phobos was put at its place): the
