@@ -1,4 +1,6 @@
-"""Scene benchmarks: build, position evaluation, relevant-node queries (60 and 100,000 nodes).
+"""Scene benchmarks: build, position evaluation, relevant-node queries (60 and 100,000 nodes), and
+the renderer's view of the scene each frame (FrameView.from_scene: positions, rotations, orbit
+trails) with the sky clock frozen and running at 1 x (1/30 s of sky time a frame).
 
 Run: python bench/bench_scene.py
 """
@@ -16,8 +18,10 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from _util import fmt_s, machine, timeit  # noqa: E402
 
+from domepilot.engine.camera import Pose  # noqa: E402
 from domepilot.engine.motion import Fixed  # noqa: E402
 from domepilot.engine.node import Node  # noqa: E402
+from domepilot.engine.render.view import FrameView  # noqa: E402
 from domepilot.engine.scene import Scene  # noqa: E402
 
 AU = 1.495978707e11
@@ -44,6 +48,13 @@ def main() -> None:
     rows.append(("all node positions, 1 time", timeit(lambda: scene.all_positions(None), 20)["median"]))
     times = scene.t_tdb_s + np.linspace(0, 86400 * 30, 1000)
     rows.append(("all node positions, 1,000 times (vectorised)", timeit(lambda: scene.all_positions(times), 5)["median"]))
+
+    pose = Pose.look_at(scene.position("Earth") + np.array([3.0e7, 1.0e7, 0.0]), scene.position("Moon"),
+                          np.array([0.0, 0.0, 1.0]))
+    frames = iter(range(10**9))
+    rows.append(("frame view, sky clock frozen", timeit(lambda: FrameView.from_scene(scene, pose), 60)["median"]))
+    rows.append(("frame view, sky clock at 1 x (1/30 s a frame)", timeit(
+        lambda: FrameView.from_scene(scene, pose, scene.t_tdb_s + next(frames) / 30.0), 300)["median"]))
 
     extra60 = scene.with_extra_nodes(asteroid_nodes(60 - len(scene.relevant)))
     big_nodes = asteroid_nodes(100_000)

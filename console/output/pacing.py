@@ -204,8 +204,8 @@ class LivePacer:
             # last few (a moving average would stay high for frames after one stalled swap).
             self._presents.append(present)
             self._present_s = sorted(self._presents)[len(self._presents) // 2]
-            self._cycles.append(cost + present)
             cycle = cost + present
+            self._cycles.append(cycle)
             self._cycle_mean_s = cycle if first else 0.7 * self._cycle_mean_s + 0.3 * cycle
         self.stats.shown += 1
         if self._last_shown_s is not None and len(self.stats.frame_times_s) < self.KEEP_INTERVALS:

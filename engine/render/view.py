@@ -259,8 +259,9 @@ _ORBIT_CACHE: weakref.WeakKeyDictionary[Any, dict[_OrbitKey, _OrbitSamples | int
 def _relative_orbit(scene: Any, node_id: str, center: str, spacing_s: float, last: int,
                     count: int) -> np.ndarray | None:
     """Positions of ``node_id`` relative to ``center`` (count, 3) m at the grid times
-    ``(last - count + 1 .. last) * spacing_s``: samples already computed are reused, only the
-    new ones are evaluated (one or two a minute of sky time for the fastest trails)."""
+    ``(last - count + 1 .. last) * spacing_s``, a read-only view of the cache: samples already
+    computed are reused, only the new ones are evaluated (a few a minute of sky time for the
+    fastest trails)."""
     per_scene = _ORBIT_CACHE.setdefault(scene, {})
     key: _OrbitKey = (node_id, center, spacing_s)
     first = last - count + 1
@@ -282,9 +283,10 @@ def _relative_orbit(scene: Any, node_id: str, center: str, spacing_s: float, las
         return None
     if held.first < first - count:                          # keep at most two trails' worth
         held = _OrbitSamples(first, held.rel_m[first - held.first:])
+    held.rel_m.flags.writeable = False                      # callers get views of it
     per_scene[key] = held
     start = first - held.first
-    return held.rel_m[start:start + count].copy()
+    return held.rel_m[start:start + count]
 
 
 def _evaluate(scene: Any, node_id: str, center: str, spacing_s: float, first: int, last: int) -> np.ndarray:

@@ -7,24 +7,14 @@ from types import SimpleNamespace
 from domepilot.console.output import LivePacer
 from domepilot.console.playback import play_loop
 from domepilot.console.runner import State
-
-
-class Clock:
-    def __init__(self) -> None:
-        self.now = 50.0
-
-    def __call__(self) -> float:
-        return self.now
-
-    def sleep(self, dt: float) -> None:
-        self.now += dt
+from tests.testsupport import FakeClock
 
 
 class Runner:
     """Flies for ``frames`` ticks, then is finished; records each tick's instant and the
     commands it had by then."""
 
-    def __init__(self, clock: Clock, log: list, frames: int) -> None:
+    def __init__(self, clock: FakeClock, log: list, frames: int) -> None:
         self.clock, self.log, self.frames = clock, log, frames
         self.ticks = 0
         self.commands: list[str] = []
@@ -38,7 +28,7 @@ class Runner:
 
     def tick(self, instant):
         self.ticks += 1
-        self.clock.now += 0.004                        # the tick's own work
+        self.clock.advance(0.004)                       # the tick's own work
         if self.ticks >= self.frames:
             self.state = State.FINISHED
         self.log.append(("tick", self.ticks - 1, instant, tuple(self.commands)))
@@ -46,12 +36,12 @@ class Runner:
 
 
 class Stream:
-    def __init__(self, clock: Clock, log: list) -> None:
+    def __init__(self, clock: FakeClock, log: list) -> None:
         self.clock, self.log = clock, log
         self.pressed_at: float | None = None
 
     def poll(self):
-        if self.pressed_at is not None and self.clock.now >= self.pressed_at:
+        if self.pressed_at is not None and self.clock.now_s >= self.pressed_at:
             self.pressed_at = None
             return ["pause"]
         return []
@@ -64,31 +54,31 @@ class Stream:
 
 
 class Output:
-    def __init__(self, clock: Clock, log: list) -> None:
+    def __init__(self, clock: FakeClock, log: list) -> None:
         self.clock, self.log = clock, log
         self.vsync = False
         self.quality = None
 
     def prepare(self, frame):
         self.log.append(("prepare", frame.index))
-        self.clock.now += 0.005
+        self.clock.advance(0.005)
         return ("view", frame.index)
 
     def draw(self, index, frame, view):
         assert view == ("view", frame.index)           # the view prepared for this very frame
         self.log.append(("draw", index))
-        self.clock.now += 0.010
+        self.clock.advance(0.010)
 
     def present(self) -> None:
-        self.log.append(("present", self.clock.now))
-        self.clock.now += 0.003
+        self.log.append(("present", self.clock.now_s))
+        self.clock.advance(0.003)
 
 
 def test_the_next_frame_is_ticked_while_this_one_is_finished_and_none_after_the_last():
-    clock, log = Clock(), []
+    clock, log = FakeClock(50.0), []
     runner, stream, output = Runner(clock, log, 40), Stream(clock, log), Output(clock, log)
     stream.pressed_at = 50.5                           # a box pressed during the show
-    pacer = LivePacer(30.0, clock=clock, sleep=clock.sleep)
+    pacer = LivePacer(30.0, clock=clock, sleep=clock.advance)
     result = play_loop(runner, stream, clock, fps=30.0, virtual=False, output=output, pacer=pacer)
     assert result.status == 0 and result.frames == 40 and runner.ticks == 40
     kinds = [entry[0] for entry in log]
