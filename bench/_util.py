@@ -57,3 +57,56 @@ def start_xvfb(size_px: int, program: str) -> tuple[subprocess.Popen[bytes], str
     os.close(write_fd)
     with os.fdopen(read_fd) as pipe:
         return proc, f":{pipe.readline().strip()}"
+
+
+_REFERENCE_VS = """#version 330
+in vec2 in_corner;
+void main() { gl_Position = vec4(in_corner, 0.0, 1.0); }
+"""
+_REFERENCE_FS = """#version 330
+uniform samplerCube u_cube;
+out vec4 f_color;
+void main() {
+    vec2 q = gl_FragCoord.xy / 512.0 - 1.0;
+    float rho = min(length(q), 1.0);
+    vec2 az = rho > 0.0 ? q / rho : vec2(0.0);
+    f_color = vec4(texture(u_cube, vec3(sin(rho * 1.5708) * az, cos(rho * 1.5708))).rgb, 1.0);
+}
+"""
+
+
+def reference_ms(passes: int = 40) -> float | None:
+    """The machine's speed at the renderer's kind of work, now: CPU ms (user + sys, all threads)
+    of one fixed 1024 x 1024 pass that samples a 528 px cube map (a domemaster's final pass) on
+    a headless context, the median of ``passes`` after 5. Comparable between runs and sittings
+    of the same machine (a virtual machine's speed varies with its host); None without GL."""
+    import numpy as np
+
+    try:
+        import moderngl
+
+        from domepilot.engine.render.context import open_context
+
+        ctx = open_context()
+    except Exception:  # noqa: BLE001 - no GL here: no reference figure
+        return None
+    try:
+        face = np.random.default_rng(1).integers(0, 255, (6, 528, 528, 4), dtype=np.uint8)
+        cube = ctx.texture_cube((528, 528), 4, face.tobytes())
+        cube.filter = (moderngl.LINEAR, moderngl.LINEAR)
+        fbo = ctx.framebuffer(color_attachments=[ctx.renderbuffer((1024, 1024), 4)])
+        prog = ctx.program(vertex_shader=_REFERENCE_VS, fragment_shader=_REFERENCE_FS)
+        quad = ctx.buffer(np.array([-1, -1, 1, -1, -1, 1, 1, 1], dtype="f4").tobytes())
+        vao = ctx.vertex_array(prog, [(quad, "2f", "in_corner")])
+        fbo.use()
+        cube.use(0)
+        samples = []
+        for i in range(passes + 5):
+            t0 = time.process_time()          # every thread of the process: llvmpipe's too
+            vao.render(moderngl.TRIANGLE_STRIP)
+            ctx.finish()
+            if i >= 5:
+                samples.append(time.process_time() - t0)
+        return 1000.0 * statistics.median(samples)
+    finally:
+        ctx.release()

@@ -31,7 +31,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from bench._util import machine, start_xvfb  # noqa: E402
+from bench._util import machine, reference_ms, start_xvfb  # noqa: E402
 
 
 def run_size(size_px: int, seconds: float, fps: float, record: bool, adaptive: bool = False) -> dict:
@@ -101,7 +101,9 @@ def main() -> None:
         args.sizes, args.seconds = [64], 2.0
     print(f"bench_live: {machine()}; grand_tour on dome-unidirectional, {args.seconds:g} s per size at "
           f"{args.fps:g} fps, --output window{' + mp4' if args.record else ''}")
-    print(f"{'size':>6} {'mode':>8} {'median ms':>10} {'p99 ms':>8} {'fps':>6} {'late %':>7} {'dropped %':>9} "
+    print("ref ms: the CPU of one fixed 1024 px cube-map pass on a headless context just before the "
+          "row (bench/_util.py reference_ms): the machine's speed then, to compare sittings")
+    print(f"{'size':>6} {'mode':>8} {'ref ms':>6} {'median ms':>10} {'p99 ms':>8} {'fps':>6} {'late %':>7} {'dropped %':>9} "
           f"{'frames':>7} {'cues':>5}  {'vsync':>5}  quality (share of the run; cube faces)  GL_RENDERER")
     own_display = not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
     for size in args.sizes:
@@ -110,6 +112,7 @@ def main() -> None:
             if own_display:
                 server, display = start_xvfb(size, "bench_live")
                 os.environ["DISPLAY"] = display
+            ref = reference_ms()
             try:
                 r = run_size(size, args.seconds, args.fps, args.record, adaptive=mode == "adaptive")
             finally:
@@ -117,7 +120,7 @@ def main() -> None:
                     server.terminate()
                     server.wait(timeout=10)
                     os.environ.pop("DISPLAY", None)
-            print(f"{r['size']:>6} {r['mode']:>8} {r['median_ms']:>10.1f} {r['p99_ms']:>8.1f} {r['fps']:>6.1f} "
+            print(f"{r['size']:>6} {r['mode']:>8} {'-' if ref is None else f'{ref:.2f}':>6} {r['median_ms']:>10.1f} {r['p99_ms']:>8.1f} {r['fps']:>6.1f} "
                   f"{r['late_pct']:>7.2f} {r['dropped_pct']:>9.2f} {r['shown']:>7} {r['cues']:>5}  "
                   f"{'yes' if r['vsync'] else 'no':>5}  {r['quality']}  {r['gl']}", flush=True)
 

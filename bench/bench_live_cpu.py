@@ -42,7 +42,7 @@ from typing import Any
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from bench._util import machine, start_xvfb  # noqa: E402
+from bench._util import machine, reference_ms, start_xvfb  # noqa: E402
 
 _TICK_S = os.sysconf("SC_CLK_TCK")
 
@@ -226,6 +226,9 @@ def main() -> None:
     print(f"bench_live_cpu: {machine()}; LP_NUM_THREADS={os.environ.get('LP_NUM_THREADS', 'unset')}; "
           f"grand_tour on dome-unidirectional, {args.frames} frames after {args.warmup}, "
           f"virtual clock at {args.fps:g} fps, --output window on Xvfb")
+    ref = reference_ms()
+    print(f"reference (bench/_util.py reference_ms: a fixed 1024 px cube-map pass, the machine's "
+          f"speed now): {'-' if ref is None else f'{ref:.2f}'} ms of CPU")
     print(f"{'size':>6} {'faces':>9} {'CPU ms/frame':>12} {'median':>6} {'p99':>6} {'main':>7} {'llvmpipe':>8} {'other':>6} "
           f"{'X server':>8} {'+X x30 %':>8} {'wall ms':>8}  GL_RENDERER")
     for size in args.sizes:

@@ -23,6 +23,7 @@ from typing import Any
 import numpy as np
 
 from domepilot.console.errors import OutputError
+from domepilot.console.output import xlink
 from domepilot.console.output.quality import QualityGovernor
 from domepilot.console.output.sinks import open_sink
 from domepilot.console.output.spec import OutputSpec
@@ -155,6 +156,10 @@ class OutputLayer:
                 # The operator hears it before the show, not when the X server dies.
                 self._log("warning", spec, reason=f"the X server going away would end this "
                           f"process: {note}")
+            unwatched = getattr(window, "screens_note", None)
+            if first and unwatched:
+                self._log("warning", spec, reason=f"a screen turned off under the window would "
+                          f"go unnoticed: {unwatched}")
         else:
             slot.part = open_sink(spec, fps=self.fps, size_px=self.image_px, fmt=self.folder_format,
                                   workers=self.workers, first_index=self.first_index if first else self._index,
@@ -189,11 +194,20 @@ class OutputLayer:
             if self._still is not None:
                 self._still.forget()
         self._log("lost", slot.spec, reason=str(exc), retry_in_s=round(slot.delay_s, 3))
+        self._log_x_errors(slot.spec)
         try:
             if part is not None:
                 part.close(**({} if slot.spec.kind == "window" else {"complete": True}))
         except Exception as close_exc:  # noqa: BLE001 - it is already gone; say so and go on
             self._log("close_failed", slot.spec, reason=str(close_exc))
+
+    def _log_x_errors(self, spec: OutputSpec) -> None:
+        """The X protocol errors survived since the last look (console.output.xlink), if any."""
+        if spec.kind == "window":
+            errors = xlink.take_errors()
+            if errors:
+                self._log("warning", spec, reason=f"{len(errors)} X protocol error(s) survived "
+                          f"(the request failed, the show went on): {'; '.join(errors[:5])}")
 
     def _retry(self) -> None:
         now = self.clock()
@@ -211,6 +225,7 @@ class OutputLayer:
                     slot.retry_at_s = now + slot.delay_s
                     self._log("reopen_failed", slot.spec, reason=str(exc),
                               retry_in_s=round(slot.delay_s, 3))
+                self._log_x_errors(slot.spec)
 
     def _quality_changed(self, quality: float, previous: float, reason: str, busy_ms: float) -> None:
         slot = next((s for s in self._slots if s.spec.kind == "window"), None)

@@ -22,11 +22,12 @@ from __future__ import annotations
 
 import ctypes
 import os
+import time
 import warnings
 from typing import Any
 
 from domepilot.console.errors import OutputError
-from domepilot.console.output import xlink
+from domepilot.console.output import xlink, xscreens
 from domepilot.console.output.spec import OutputSpec
 from domepilot.engine.optional import import_optional
 from domepilot.engine.render.context import gl_function, is_software_renderer
@@ -38,8 +39,36 @@ _GL_NEAREST = 0x2600
 _GL_LINEAR = 0x2601
 
 
+#: How often a fullscreen window asks the X server whether its screen is lit (s).
+SCREEN_CHECK_S = 0.5
+
 _EGL_DRAW = 0x3059
 _EGL_READ = 0x305A
+
+
+def _pointer(capsule: Any) -> int:
+    """The C pointer in one of pygame's ``get_wm_info`` capsules (0 where there is none)."""
+    if capsule is None:
+        return 0
+    get = ctypes.pythonapi.PyCapsule_GetPointer
+    get.argtypes, get.restype = [ctypes.py_object, ctypes.c_char_p], ctypes.c_void_p
+    name = ctypes.pythonapi.PyCapsule_GetName
+    name.argtypes, name.restype = [ctypes.py_object], ctypes.c_char_p
+    try:
+        return int(get(capsule, name(capsule)) or 0)
+    except (TypeError, ValueError):
+        return 0
+
+
+def _fullscreen_desktop(pg: Any) -> None:
+    """Make pygame's window fullscreen on its screen without a mode of its own (SDL's
+    FULLSCREEN_DESKTOP). pygame's FULLSCREEN flag is SDL's real fullscreen even at the
+    screen's size: SDL then puts back the mode it found when the window closes, so a mode
+    set on the projector while the show ran was undone, and a screen turned off meanwhile
+    had its output switched off on the way (found with Xorg's dummy driver)."""
+    from pygame._sdl2.video import Window
+
+    Window.from_display_module().set_fullscreen(desktop=True)
 
 
 class WindowLost(OutputError):
@@ -128,6 +157,11 @@ class LiveWindow:
         self._xlink: xlink.XLink | None = None
         #: Why the X server's death would end the process (None where it is outlived).
         self.x_note: str | None = None
+        self._screens: xscreens.Screens | None = None
+        self._screens_due_s = 0.0
+        self._x_window = 0                 # the window's X id, where its screen is watched
+        #: Why a fullscreen window's screen is not watched (None where it is: xscreens).
+        self.screens_note: str | None = None
 
     def open(self) -> Any:
         os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")
@@ -161,17 +195,23 @@ class LiveWindow:
             if self.spec.fullscreen:
                 # Borderless at the screen's own size: the projector's mode is left as it is.
                 self.screen_px = tuple(screens[screen])
-                size, flags = self.screen_px, flags | pg.NOFRAME | pg.FULLSCREEN
+                size, flags = self.screen_px, flags | pg.NOFRAME
             else:
                 size = self.spec.window_px or (640, 480)
             with warnings.catch_warnings(record=True) as caught:
                 warnings.simplefilter("always")
                 pg.display.set_mode(size, flags, display=screen if self.spec.fullscreen else 0,
                                     vsync=1 if self.want_vsync else 0)
+            if self.spec.fullscreen:
+                _fullscreen_desktop(pg)
             # pygame warns (and goes on without it) where the driver offers no vsync.
             accepted = self.want_vsync and not any("vsync" in str(w.message) for w in caught)
+            info = pg.display.get_wm_info()
             if self._xlink is not None:
-                self._xlink.window = int(pg.display.get_wm_info().get("window", 0))
+                self._xlink.window = int(info.get("window", 0))
+            if self.spec.fullscreen and pg.display.get_driver() == "x11":
+                self._screens, self.screens_note = xscreens.open_screens(_pointer(info.get("display")))
+                self._x_window = int(info.get("window", 0))
             pg.display.set_caption(self.title)
             pg.mouse.set_visible(not self.spec.fullscreen)
             import moderngl
@@ -245,6 +285,21 @@ class LiveWindow:
             raise WindowLost(f"{self.spec.label}: the X server went away "
                              f"(display {os.environ.get('DISPLAY', '')})")
 
+    def _check_screen(self) -> None:
+        """Twice a second: the fullscreen window's screen is still lit (xscreens), else
+        WindowLost, so that the window is closed (not left where no one sees it, nor moved
+        onto the operator's screen) and opened again on its screen when that is back."""
+        now_s = time.monotonic()
+        if self._screens is None or now_s < self._screens_due_s:
+            return
+        self._screens_due_s = now_s + SCREEN_CHECK_S
+        rect = self._screens.window_rect(self._x_window, self.size_px) if self._x_window else None
+        if rect is None:
+            return
+        reason = xscreens.screen_gone(rect, self._screens.lit())
+        if reason is not None:
+            raise WindowLost(f"{self.spec.label}: screen {self.spec.screen or 0} is gone: {reason}")
+
     def picture_rect(self, image_px: tuple[int, int]) -> tuple[int, int, int, int]:
         """Where the picture goes (x, y from the window's bottom left, w, h; px): centred,
         :func:`fit_rect`. A front end with its own layout (rehearse) places it elsewhere."""
@@ -295,6 +350,7 @@ class LiveWindow:
         except pg.error as exc:
             raise WindowLost(f"{self.spec.label}: {exc}") from None
         self._check_x()         # reading the events is where libX11 sees the server gone
+        self._check_screen()
         return keys
 
     def grab_screen(self, path: str) -> None:
@@ -310,6 +366,7 @@ class LiveWindow:
         """Close the window and its GL context. Safe to call twice."""
         self.ctx = None
         self._blit = self._bind = None
+        self._screens = None
         link, self._xlink = self._xlink, None
         if link is not None:
             link.before_close()

@@ -38,6 +38,7 @@ from collections.abc import Iterator
 from contextlib import contextmanager
 
 _IOErrorHandler = ctypes.CFUNCTYPE(ctypes.c_int, ctypes.c_void_p)
+_ErrorHandler = ctypes.CFUNCTYPE(ctypes.c_int, ctypes.c_void_p, ctypes.c_void_p)
 _ExitHandler = ctypes.CFUNCTYPE(None, ctypes.c_void_p, ctypes.c_void_p)
 _InitLock = ctypes.CFUNCTYPE(ctypes.c_int, ctypes.c_void_p)
 _FreeLock = ctypes.CFUNCTYPE(None, ctypes.c_void_p)
@@ -64,6 +65,12 @@ class _XUnmapEvent(ctypes.Structure):
     _fields_ = [("type", ctypes.c_int), ("serial", ctypes.c_ulong), ("send_event", ctypes.c_int),
                 ("display", ctypes.c_void_p), ("event", ctypes.c_ulong), ("window", ctypes.c_ulong),
                 ("from_configure", ctypes.c_int)]
+
+
+class _XErrorEvent(ctypes.Structure):
+    _fields_ = [("type", ctypes.c_int), ("display", ctypes.c_void_p), ("resourceid", ctypes.c_ulong),
+                ("serial", ctypes.c_ulong), ("error_code", ctypes.c_ubyte),
+                ("request_code", ctypes.c_ubyte), ("minor_code", ctypes.c_ubyte)]
 
 
 class _XEvent(ctypes.Union):
@@ -107,6 +114,15 @@ class _Xlib:
         self.on_io_error = _IOErrorHandler(self._on_io_error)
         previous = x11.XSetIOErrorHandler(self.on_io_error)
         self.previous_io_error = _IOErrorHandler(previous) if previous else None
+        # libX11's default handler of a failed request (a protocol error, not a lost
+        # connection) prints it and exits. SDL's X11 start-up chains to the handler it finds,
+        # so one set here first keeps the show going: e.g. SDL asking RandR for the CRTC of an
+        # output that was just turned off. Such errors are counted and logged instead.
+        self.errors: list[str] = []
+        self.on_error = _ErrorHandler(self._on_error)
+        x11.XSetErrorHandler.argtypes = [_ErrorHandler]
+        x11.XSetErrorHandler.restype = ctypes.c_void_p
+        x11.XSetErrorHandler(self.on_error)
 
     def _on_io_error(self, display: int | None) -> int:
         if display in self.watched:
@@ -115,6 +131,14 @@ class _Xlib:
             return 0           # then our exit handler, which returns: the program goes on
         if self.previous_io_error is not None:
             return int(self.previous_io_error(display))   # not ours: libX11's message and exit
+        return 0
+
+    def _on_error(self, display: int | None, event: int | None) -> int:
+        if event:
+            e = _XErrorEvent.from_address(event)
+            with self.lock:
+                if len(self.errors) < 100:
+                    self.errors.append(f"X error {e.error_code} in request {e.request_code}.{e.minor_code}")
         return 0
 
     def _on_exit(self, display: int | None, data: int | None) -> None:
@@ -164,6 +188,16 @@ def unsupported() -> str | None:
     """Why the X server's death would end the process here, or None where it is outlived."""
     _load()
     return _why_not
+
+
+def take_errors() -> list[str]:
+    """The X protocol errors seen since the last call (libX11 would have exited on each)."""
+    xlib = _xlib
+    if xlib is None:
+        return []
+    with xlib.lock:
+        errors, xlib.errors = xlib.errors, []
+    return errors
 
 
 class XLink:

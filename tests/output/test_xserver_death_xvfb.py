@@ -148,13 +148,21 @@ def test_the_x_server_dying_mid_show_and_coming_back_leaves_the_show_going(profi
     shown = [n for n in wanted if first <= n <= last and (shots / f"{n}.png").exists()]
     lit = [n for n in shown if _png(out / f"frame_{n:06d}.png").mean() > 1.0]
     assert lit, f"render draws only black frames {first}..{last}"
+    def same(n: int, m: int) -> bool:
+        diff = np.abs(_png(shots / f"{n}.png") - _png(out / f"frame_{m:06d}.png"))
+        return bool(diff.mean() < 0.05 and np.percentile(diff, 99.9) <= 2)
+
+    # The auto-GO box answers the first standby from its own thread: its GO may come before the
+    # first frame is drawn (the flight starts at frame 0) or after (at frame 1, as in `render`),
+    # so the run's frames are `render`'s or one ahead of them, the same offset for the whole run.
+    offset = next((k for k in (0, 1) if same(lit[0], lit[0] + k)), None)
+    assert offset is not None, f"screenshot {lit[0]} is neither render's frame {lit[0]} nor {lit[0] + 1}"
     for n in shown[:shown.index(lit[0]) + 1]:          # black ones on the screen too, then the lit
-        same = np.abs(_png(shots / f"{n}.png") - _png(out / f"frame_{n:06d}.png"))
-        assert same.mean() < 0.05 and np.percentile(same, 99.9) <= 2, n
+        assert same(n, n + offset), n
     after = lit[0]
     screen = _png(shots / f"{after}.png")
-    same = np.abs(screen - _png(out / f"frame_{after:06d}.png"))
-    assert np.abs(screen - _png(out / f"frame_{after + 2:06d}.png")).mean() > 5 * max(same.mean(), 0.01)
+    diff = np.abs(screen - _png(out / f"frame_{after + offset:06d}.png"))
+    assert np.abs(screen - _png(out / f"frame_{after + offset + 2:06d}.png")).mean() > 5 * max(diff.mean(), 0.01)
     assert screen.mean() > 1.0
 
 

@@ -176,3 +176,81 @@ def stop_server(proc: subprocess.Popen, number: int) -> None:
     proc.wait(timeout=10)
     for leftover in (Path(f"/tmp/.X{number}-lock"), Path(f"/tmp/.X11-unix/X{number}")):
         leftover.unlink(missing_ok=True)
+
+
+# Two monitors of the dummy video driver (xserver-xorg-video-dummy): an X server whose RandR
+# outputs can be turned off and on (xrandr), as a desktop does when a projector is unplugged.
+_XORG_CONF = """\
+Section "Device"
+    Identifier "dummy"
+    Driver "dummy"
+    VideoRam 256000
+EndSection
+Section "Monitor"
+    Identifier "monitor"
+    HorizSync 1.0 - 1000.0
+    VertRefresh 1.0 - 200.0
+{modelines}EndSection
+Section "Screen"
+    Identifier "screen"
+    Device "dummy"
+    Monitor "monitor"
+    DefaultDepth 24
+    SubSection "Display"
+        Depth 24
+        Virtual {virtual}
+    EndSubSection
+EndSection
+"""
+
+
+def modeline(width_px: int, height_px: int) -> str:
+    """An X modeline named ``WxH`` at about 60 Hz (its timings matter to no one here; the
+    dummy driver takes pixel clocks from 11 MHz: small modes get long blanking)."""
+    v_total = height_px + 6
+    h_total = max(width_px + 24, -(-12_000_000 // (60 * v_total * 8)) * 8)
+    clock_mhz = h_total * v_total * 60 / 1e6
+    return (f'    Modeline "{width_px}x{height_px}" {clock_mhz:.3f} {width_px} {width_px + 8} '
+            f"{width_px + 16} {h_total} {height_px} {height_px + 2} {height_px + 4} {v_total}\n")
+
+
+def xrandr(display: str, *args: str) -> str:
+    """Run xrandr on ``display``; its output (an AssertionError with its message on failure).
+    After a change the outputs are probed again (a plain ``xrandr``), as the X server does on
+    a real hotplug: the dummy driver says an output is connected only once it is probed, and
+    SDL lists connected outputs only (from RandR's last probe)."""
+    done = subprocess.run(["xrandr", "--display", display, *args], capture_output=True, text=True, timeout=30)
+    assert done.returncode == 0, f"xrandr {' '.join(args)}: {done.stderr}"
+    if args:
+        xrandr(display)
+    return done.stdout
+
+
+def start_xorg_dummy(folder: Path, modes_px: list[tuple[int, int]], virtual_px: tuple[int, int]
+                     ) -> tuple[subprocess.Popen, str]:
+    """Xorg with the dummy driver on the first free display, a black root window, the modes
+    ``modes_px`` known to it and a root window up to ``virtual_px``; returns the process and
+    its display name. Monitors are set with :func:`xrandr` (outputs DUMMY0, DUMMY1, ...)."""
+    binary = shutil.which("Xorg")
+    need(binary is not None and shutil.which("xrandr") is not None
+         and Path("/usr/lib/xorg/modules/drivers/dummy_drv.so").exists(),
+         "Xorg, its dummy driver or xrandr is not installed (apt-get install xserver-xorg-core "
+         "xserver-xorg-video-dummy x11-xserver-utils, or ./dev setup)")
+    need(os.geteuid() == 0 or os.access("/usr/lib/xorg/Xorg.wrap", os.X_OK),
+         "Xorg needs root here")
+    config = folder / "xorg.conf"
+    config.write_text(_XORG_CONF.format(modelines="".join(modeline(*m) for m in modes_px),
+                                        virtual=f"{virtual_px[0]} {virtual_px[1]}"))
+    (folder / "xorg.conf.d").mkdir(exist_ok=True)
+    read_fd, write_fd = os.pipe()
+    proc = subprocess.Popen([binary, "-config", str(config), "-configdir", str(folder / "xorg.conf.d"),
+                             "-displayfd", str(write_fd), "-noreset", "-nolisten", "tcp", "-br",
+                             "-logfile", str(folder / "Xorg.log"), "-novtswitch", "-sharevts"],
+                            pass_fds=(write_fd,), stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    os.close(write_fd)
+    with os.fdopen(read_fd) as pipe:
+        got = pipe.readline().strip()
+    if not got:
+        proc.kill()
+        raise RuntimeError(f"Xorg did not start: {proc.stderr.read().decode(errors='replace')[-2000:]}")
+    return proc, f":{got}"
