@@ -61,3 +61,7 @@ class FakeClock:
 
     def advance(self, dt_s: float) -> None:
         self.now_s += dt_s
+
+    def sleep(self, dt_s: float) -> None:
+        """What a pacer that sleeps on the clock it reads does: the time passes at once."""
+        self.now_s += dt_s

@@ -18,7 +18,7 @@ import numpy as np
 
 from domepilot.engine.errors import RenderError
 from domepilot.engine.render.bodies import BodyLayer, body_instances
-from domepilot.engine.render.context import gl_function, is_software_renderer, open_context
+from domepilot.engine.render.context import gl_function, open_context
 from domepilot.engine.render.cubemap import GL_TEXTURE_CUBE_MAP_SEAMLESS, CubeTarget
 from domepilot.engine.render.deepsky import GalaxyLayer, galaxy_rows
 from domepilot.engine.render.markers import LineLayer, PointLayer, SpriteLayer, marker_rows, sprite_rows, trail_segments
@@ -42,7 +42,6 @@ LOG2_NEAR = math.log2(1e-2)
 LOG2_FAR = math.log2(1e27)
 STAR_LOG2_DIST = 200.0            # stars: at "infinity", clamped to the far plane
 MARKER_DEPTH_BIAS = 2e-4          # markers on a surface win against the surface (about 1 %)
-_DIRS_UNIT = 5                    # texture unit of the final pass's direction table
 
 
 def _mat3(m: np.ndarray) -> tuple[float, ...]:
@@ -76,26 +75,18 @@ class _Rows:
 class Renderer:
     """Draws frames for one :class:`RenderSettings`. ``ctx``: a moderngl context or None (own one).
 
-    ``direction_table``: the fisheye / equirectangular final pass reads each pixel's direction
-    from a float table (16 bytes a pixel) worked out once by the same shader code, instead of
-    working it out every frame; None: on a software rasteriser (llvmpipe), where the per-pixel
-    trigonometry is the largest cost of a frame, not on a GPU. The same pixels either way.
-
     The GL objects are created on the first :meth:`render`; call :meth:`release` (or use the
     renderer as a context manager) to free them.
     """
 
-    def __init__(self, settings: RenderSettings | None = None, ctx: Any = None,
-                 direction_table: bool | None = None) -> None:
+    def __init__(self, settings: RenderSettings | None = None, ctx: Any = None) -> None:
         self.settings = settings or RenderSettings()
-        self._direction_table = direction_table
         self._ctx = ctx
         self._own_ctx = ctx is None
         self._ready = False
         self._quality = 1.0
         self._cube_px = 0
         self._cube: Any = None           # CubeTarget; None for a perspective frame
-        self._dirs: Any = None           # the final pass's direction table, if any
         self._gl_flush: Any = None       # glFlush of this renderer's context, once looked up
         self._staged: tuple[FrameView, _Rows] | None = None   # stage(): a view and its rows
 
@@ -161,44 +152,13 @@ class Renderer:
             self._final_mode = moderngl.TRIANGLE_FAN if fisheye else moderngl.TRIANGLE_STRIP
             self._final_vertices = len(outline) // 2
             self._final_buf = ctx.buffer(outline.tobytes())
-            self._dirs = None
-            if self._use_table():
-                # Each pixel's direction, worked out once by the same shader code (docs/rendering.md).
-                self._dirs = ctx.texture((width, height), 4, dtype="f4")
-                self._dirs.filter = (moderngl.NEAREST, moderngl.NEAREST)
-                prog, vao = self._final_program(q, (mode, "DIRECTIONS"))
-                table = ctx.framebuffer(color_attachments=[self._dirs])
-                table.use()
-                table.clear(0.0, 0.0, 0.0, 0.0)
-                set_uniform(prog, "u_origin", (0.0, 0.0))
-                set_uniform(prog, "u_ydir", 1.0)
-                vao.render(self._final_mode, vertices=self._final_vertices)
-                table.release()
-                vao.release()
-                prog.release()
-                self._final, self._final_vao = self._final_program(q, (mode, "FROM_TABLE"))
-                set_uniform(self._final, "u_dirs", _DIRS_UNIT)
-            else:
-                self._final, self._final_vao = self._final_program(q, (mode,))
+            self._final, self._final_vao = self._final_program(q, (mode,))
         self._ready = True
 
     @staticmethod
     def _configure_scene_program(prog: Any) -> None:
         set_uniform(prog, "u_log2_near", LOG2_NEAR)    # unused (dropped) where depth is fixed
         set_uniform(prog, "u_inv_log2_range", 1.0 / (LOG2_FAR - LOG2_NEAR))
-
-    def _use_table(self) -> bool:
-        if self._direction_table is not None:
-            return self._direction_table
-
-        return is_software_renderer(str(self.ctx.info["GL_RENDERER"]))
-
-    @property
-    def direction_table(self) -> bool:
-        """Whether the final pass reads each pixel's direction from a table made once (on a
-        software rasteriser, see :class:`Renderer`) instead of working it out per frame."""
-        self._setup()
-        return self._dirs is not None
 
     def _final_program(self, q: np.ndarray, defines: tuple[str, ...]) -> tuple[Any, Any]:
         s = self.settings
@@ -478,8 +438,6 @@ class Renderer:
         self.ctx.viewport = (x, y, w, h)
         self.ctx.disable(moderngl.DEPTH_TEST | moderngl.BLEND)
         self._cube.texture.use(0)
-        if self._dirs is not None:
-            self._dirs.use(_DIRS_UNIT)
         set_uniform(self._final, "u_origin", (float(x), float(y + h) if ydir < 0 else 0.0))
         set_uniform(self._final, "u_ydir", ydir)
         self._final["u_fade"].value = fade
@@ -514,8 +472,6 @@ class Renderer:
                 self._final_vao.release()
                 self._final_buf.release()
                 self._final.release()
-                if self._dirs is not None:
-                    self._dirs.release()
             else:
                 self._fade_vao.release()
                 self._fade_prog.release()

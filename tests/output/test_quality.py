@@ -8,7 +8,7 @@ import pytest
 from domepilot.console.output import OutputLayer, parse_outputs
 from domepilot.console.output.pacing import LivePacer
 from domepilot.console.output.quality import FLOOR, LEVELS, UP_AFTER_S, QualityGovernor
-from tests.output.test_spec_size_pacing import FakeClock
+from tests.testsupport import FakeClock
 
 FPS = 30.0
 DT = 1.0 / FPS
@@ -77,12 +77,12 @@ def test_a_relapse_after_a_step_up_doubles_the_wait_before_the_next():
 
 
 def test_the_pacer_feeds_the_governor_late_frames_and_their_work():
-    clock = FakeClock()
+    clock = FakeClock(100.0)
     g = QualityGovernor(FPS)
     pacer = LivePacer(FPS, clock=clock, sleep=clock.sleep, quality=g)
     for _ in range(90):           # 50 ms of work a frame at 30 fps: it cannot keep up
         instant = pacer.next_instant()
-        clock.now += 0.05
+        clock.now_s += 0.05
         pacer.wait_until(instant)
         pacer.shown(instant)
     assert pacer.stats.dropped > 20 and g.quality < 1.0

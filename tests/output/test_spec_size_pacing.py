@@ -8,6 +8,7 @@ import pytest
 from domepilot.console.errors import ConsoleError
 from domepilot.console.output import LivePacer, parse_output, parse_outputs
 from domepilot.console.output.window import fit_rect
+from tests.testsupport import FakeClock
 
 
 @pytest.mark.parametrize(("text", "kind", "field", "value"), [
@@ -85,17 +86,6 @@ def test_fit_rect_is_pixel_for_pixel_when_it_fits_and_scaled_down_when_not():
     assert fit_rect((256, 256), (256, 256)) == (0, 0, 256, 256)
 
 
-class FakeClock:
-    def __init__(self) -> None:
-        self.now = 100.0
-
-    def __call__(self) -> float:
-        return self.now
-
-    def sleep(self, dt: float) -> None:
-        self.now += dt
-
-
 class Log:
     def __init__(self) -> None:
         self.records: list[tuple] = []
@@ -109,30 +99,30 @@ def _run(pacer: LivePacer, clock: FakeClock, costs_s: list[float], present_s: fl
     instants = []
     for cost in costs_s:
         instant = pacer.next_instant()
-        clock.now += cost                      # the frame's work
+        clock.now_s += cost                      # the frame's work
         pacer.wait_until(instant)
-        clock.now += present_s                 # the swap (a software rasteriser finishes there)
+        clock.now_s += present_s                 # the swap (a software rasteriser finishes there)
         pacer.shown(instant)
         instants.append(instant)
         if shown_at is not None:
-            shown_at.append(clock.now)
+            shown_at.append(clock.now_s)
     return instants
 
 
 def test_pacer_on_time_frames_land_on_their_slots():
-    clock, log = FakeClock(), Log()
+    clock, log = FakeClock(100.0), Log()
     pacer = LivePacer(30.0, clock=clock, sleep=clock.sleep, events=log)
     instants = _run(pacer, clock, [0.01] * 90)
     steps = [b - a for a, b in zip(instants, instants[1:])]
     assert all(abs(s - 1 / 30) < 1e-9 for s in steps)
     assert pacer.stats.late == 0 and pacer.stats.dropped == 0 and pacer.stats.shown == 90
-    assert abs(clock.now - (100.0 + 89 / 30)) < 1e-9     # the show clock is the wall clock
+    assert abs(clock.now_s - (100.0 + 89 / 30)) < 1e-9     # the show clock is the wall clock
     # Frame to frame 1/30 s on the screen (the first frame, at once, is shown after its work).
     assert all(abs(t - 1 / 30) < 1e-9 for t in pacer.stats.frame_times_s[1:])
 
 
 def test_pacer_starts_the_present_early_by_its_measured_duration_without_vsync():
-    clock, log = FakeClock(), Log()
+    clock, log = FakeClock(100.0), Log()
     pacer = LivePacer(30.0, clock=clock, sleep=clock.sleep, events=log)
     shown: list[float] = []
     instants = _run(pacer, clock, [0.01] * 90, present_s=0.014, shown_at=shown)
@@ -140,7 +130,7 @@ def test_pacer_starts_the_present_early_by_its_measured_duration_without_vsync()
     assert all(abs(t - i) < 1e-3 for t, i in zip(shown[20:], instants[20:]))
     assert pacer.stats.late <= 1 and pacer.stats.dropped <= 1    # the first, before any estimate
     # With vsync the swap's wait is the display's: the frame is held half a frame before it.
-    clock = FakeClock()
+    clock = FakeClock(100.0)
     synced = LivePacer(30.0, clock=clock, sleep=clock.sleep, vsync=True)
     held: list[float] = []
     instants = _run(synced, clock, [0.01] * 30, present_s=0.0, shown_at=held)
@@ -150,14 +140,14 @@ def test_pacer_starts_the_present_early_by_its_measured_duration_without_vsync()
 def test_pacer_drops_frames_not_time_when_the_machine_is_slow():
     # With vsync, 50 ms a frame at 30 fps: every second slot is skipped once the estimate has
     # it, and each frame waits for its slot on the grid (15 fps).
-    clock = FakeClock()
+    clock = FakeClock(100.0)
     synced = LivePacer(30.0, clock=clock, sleep=clock.sleep, vsync=True)
     instants = []
     for _ in range(60):
         instant = synced.next_instant()
-        clock.now += 0.05
+        clock.now_s += 0.05
         synced.wait_until(instant)
-        clock.now = max(clock.now, instant)       # the swap waits for the display's refresh
+        clock.now_s = max(clock.now_s, instant)       # the swap waits for the display's refresh
         synced.shown(instant)
         instants.append(instant)
     for a, b in zip(instants[5:], instants[6:]):
@@ -165,7 +155,7 @@ def test_pacer_drops_frames_not_time_when_the_machine_is_slow():
     assert synced.stats.dropped >= 25 and synced.stats.late <= 3
     # Without, each frame is drawn for the instant it is ready and shown then: every 50 ms
     # (20 fps), one slot in three dropped.
-    clock, log = FakeClock(), Log()
+    clock, log = FakeClock(100.0), Log()
     pacer = LivePacer(30.0, clock=clock, sleep=clock.sleep, events=log)
     instants = _run(pacer, clock, [0.05] * 60)
     for a, b in zip(instants[5:], instants[6:]):
@@ -175,7 +165,7 @@ def test_pacer_drops_frames_not_time_when_the_machine_is_slow():
     assert spanned - 60 <= pacer.stats.dropped <= spanned - 59 + 1
     assert pacer.stats.late <= 3                   # the first frames, before the estimate settled
     # The frame shown last is for (about) the instant it was shown at: time was not lost.
-    assert clock.now - instants[-1] < 1 / 30
+    assert clock.now_s - instants[-1] < 1 / 30
     pacer.flush()
     frames = [f for e, _, f in log.records if e == "frames"]
     assert sum(f["dropped"] for f in frames) == pacer.stats.dropped
@@ -183,7 +173,7 @@ def test_pacer_drops_frames_not_time_when_the_machine_is_slow():
 
 
 def test_pacer_counts_a_late_frame_with_how_late():
-    clock, log = FakeClock(), Log()
+    clock, log = FakeClock(100.0), Log()
     pacer = LivePacer(30.0, clock=clock, sleep=clock.sleep, events=log, report_every_s=0.0)
     _run(pacer, clock, [0.005] * 10 + [0.2] + [0.005] * 10)
     assert pacer.stats.late == 1
@@ -213,27 +203,27 @@ def _run_ahead(pacer: LivePacer, clock: FakeClock, frames: int, *, draw_s: float
     instants: list[float] = []
     shown: list[float] = []
     instant = pacer.next_instant()
-    clock.now += tick_s
+    clock.now_s += tick_s
     for _ in range(frames):
-        clock.now += draw_s
-        raster_done = clock.now + raster_s
+        clock.now_s += draw_s
+        raster_done = clock.now_s + raster_s
         if ahead:
             following = pacer.next_instant(ahead_of=instant)
-            clock.now += tick_s
+            clock.now_s += tick_s
         pacer.wait_until(instant)
-        clock.now = max(clock.now, raster_done) + copy_s
+        clock.now_s = max(clock.now_s, raster_done) + copy_s
         pacer.shown(instant)
         instants.append(instant)
-        shown.append(clock.now)
+        shown.append(clock.now_s)
         if not ahead:
             following = pacer.next_instant()
-            clock.now += tick_s
+            clock.now_s += tick_s
         instant = following
     return instants, shown
 
 
 def test_pacer_ahead_keeps_every_slot_and_counts_only_the_work_when_frames_are_cheap():
-    clock, busy = FakeClock(), Busy()
+    clock, busy = FakeClock(100.0), Busy()
     pacer = LivePacer(30.0, clock=clock, sleep=clock.sleep, quality=busy)
     instants, shown = _run_ahead(pacer, clock, 120, draw_s=0.004, tick_s=0.003, raster_s=0.006,
                                  copy_s=0.001, ahead=True)
@@ -254,7 +244,7 @@ def test_pacer_ahead_overlaps_the_tick_with_the_rasterising():
     # every 30 fps slot is made.
     rates = {}
     for ahead in (False, True):
-        clock = FakeClock()
+        clock = FakeClock(100.0)
         pacer = LivePacer(30.0, clock=clock, sleep=clock.sleep)
         instants, shown = _run_ahead(pacer, clock, 300, draw_s=0.012, tick_s=0.010,
                                      raster_s=0.015, copy_s=0.004, ahead=ahead)
@@ -270,7 +260,7 @@ def test_pacer_ahead_overlaps_the_tick_with_the_rasterising():
 def test_pacer_ahead_without_enough_time_drops_slots_and_shows_frames_when_ready():
     # 25 ms of commands and 15 ms of rasterising behind them: 44 ms a frame even with the
     # overlap; each frame is drawn for the instant it will be on the screen, so none is late.
-    clock = FakeClock()
+    clock = FakeClock(100.0)
     pacer = LivePacer(30.0, clock=clock, sleep=clock.sleep)
     instants, shown = _run_ahead(pacer, clock, 200, draw_s=0.025, tick_s=0.010,
                                  raster_s=0.015, copy_s=0.004, ahead=True)
@@ -288,7 +278,7 @@ def test_pacer_without_vsync_aims_the_frame_at_its_usual_time_not_its_slowest():
     # frame after its instant) keeps every slot.
     rng = np.random.default_rng(7)
     costs = [0.030 if rng.random() < 1 / 3 else 0.014 for _ in range(300)]
-    clock, log = FakeClock(), Log()
+    clock, log = FakeClock(100.0), Log()
     pacer = LivePacer(30.0, clock=clock, sleep=clock.sleep, events=log)
     shown: list[float] = []
     instants = _run(pacer, clock, costs, present_s=0.002, shown_at=shown)
@@ -301,7 +291,7 @@ def test_pacer_without_vsync_aims_the_frame_at_its_usual_time_not_its_slowest():
 def test_pacer_without_vsync_follows_a_machine_slowing_down_within_a_few_frames():
     # 14 ms frames, then other work starts and every frame takes 45 ms: a few frames are late
     # at the step, then each is drawn for the instant it will be ready again.
-    clock = FakeClock()
+    clock = FakeClock(100.0)
     pacer = LivePacer(30.0, clock=clock, sleep=clock.sleep)
     shown: list[float] = []
     instants = _run(pacer, clock, [0.014] * 100 + [0.045] * 100, present_s=0.002, shown_at=shown)

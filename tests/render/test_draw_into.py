@@ -95,14 +95,3 @@ def test_a_lower_quality_draws_smaller_cube_faces_and_1_0_gives_the_same_frames_
         assert np.array_equal(renderer.render(view), full)
         with pytest.raises(RenderError):
             renderer.set_quality(0.05)
-
-
-@pytest.mark.parametrize("name", sorted(CASES))
-def test_the_direction_table_gives_the_same_pixels_as_working_directions_out(gl_ctx, name):
-    from domepilot.engine.render import Renderer
-
-    view = _view()
-    with Renderer(CASES[name], ctx=gl_ctx, direction_table=True) as table, \
-            Renderer(CASES[name], ctx=gl_ctx, direction_table=False) as direct:
-        assert table.direction_table and not direct.direction_table
-        assert np.array_equal(table.render(view), direct.render(view))

@@ -4,13 +4,10 @@
 // numpy row 0 = first row in memory = GL y 0); into a window's framebuffer (rows bottom first)
 // u_origin and u_ydir flip it. FISHEYE or EQUIRECT is defined at compile time: a software
 // rasteriser (llvmpipe) would run both sides of a branch on a uniform for every pixel.
-// DIRECTIONS: the pass writes each pixel's direction (w = 1 inside the picture, 0 outside) into
-// a float table; FROM_TABLE: it reads them from that table instead of working them out (on a
-// software rasteriser the trigonometry per pixel costs more than the texel fetch; the same
-// numbers either way, so the same picture).
+// Each pixel's direction is worked out here, every frame: on llvmpipe a table of them read per
+// pixel (16 bytes) cost more than the trigonometry (docs/rendering.md, "Live output").
 // The fisheye's projector frame (circle, turn, flips) comes from projector.glsl.
 uniform samplerCube u_cube;
-uniform sampler2D u_dirs;        // FROM_TABLE: the DIRECTIONS pass's table (image px)
 uniform vec2 u_size;             // output width, height (px)
 uniform vec2 u_origin;           // target px of the image's top-left corner (0, 0: the framebuffer)
 uniform float u_ydir;            // 1: rows top first (the framebuffer), -1: bottom first (a window)
@@ -45,19 +42,7 @@ bool pixel_direction(vec2 p, out vec3 dir) {
 void main() {
     vec2 p = vec2(gl_FragCoord.x - u_origin.x, u_ydir * (gl_FragCoord.y - u_origin.y));
     vec3 dir;
-#ifdef DIRECTIONS
-    bool inside = pixel_direction(p, dir);
-    f_color = vec4(dir, inside ? 1.0 : 0.0);
-#else
-#ifdef FROM_TABLE
-    vec4 d = texelFetch(u_dirs, ivec2(p), 0);
-    bool inside = d.w != 0.0;
-    dir = d.xyz;
-#else
-    bool inside = pixel_direction(p, dir);
-#endif
-    if (!inside) { f_color = vec4(0.0, 0.0, 0.0, 1.0); return; }
+    if (!pixel_direction(p, dir)) { f_color = vec4(0.0, 0.0, 0.0, 1.0); return; }
     vec3 c = texture(u_cube, dir).rgb;
     f_color = vec4(c * (1.0 - u_fade), 1.0);
-#endif
 }
