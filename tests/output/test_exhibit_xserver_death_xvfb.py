@@ -34,6 +34,7 @@ from tests.output.xhelpers import (
     quiet_display_number,
     start_xvfb,
     stop_server,
+    wait_for,
 )
 
 pytestmark = pytest.mark.slow
@@ -89,19 +90,6 @@ def _lines(where: Path) -> list[tuple[float, str]]:
 
 def _has(where: Path, prefix: str) -> bool:
     return any(msg.startswith(prefix) for _, msg in _lines(where))
-
-
-def _wait(pred, what: str, proc: subprocess.Popen, timeout_s: float = 60.0, each=None) -> None:
-    """Until ``pred()``; ``each()`` is called at every look (to watch something meanwhile)."""
-    deadline = time.monotonic() + timeout_s
-    while time.monotonic() < deadline:
-        if each is not None:
-            each()
-        if pred():
-            return
-        assert proc.poll() is None, f"the exhibit ended while waiting for {what}: {proc.communicate()[1]}"
-        time.sleep(0.05)
-    raise AssertionError(f"timed out waiting for {what}")
 
 
 def _window(where: Path) -> list[tuple[float, str]]:
@@ -167,22 +155,22 @@ def test_the_x_server_dying_under_the_exhibit_and_coming_back(profile, tmp_path)
     proc = _exhibit(profile, run, env, "window")
     lit_before = lit_after = 0.0
     try:
-        _wait(lambda: _has(run, "output window:0 opened") and _has(run, "dome idle"), "the idle", proc)
-        _wait(lambda: _lit(display) > 1.0, "the idle orbit on the screen", proc, 20)
+        wait_for(lambda: _has(run, "output window:0 opened") and _has(run, "dome idle"), "the idle", proc)
+        wait_for(lambda: _lit(display) > 1.0, "the idle orbit on the screen", proc, 20)
         lit_before = _lit(display)
         kill_server(server)
-        _wait(lambda: _has(run, "output window:0 lost"), "the loss", proc)
+        wait_for(lambda: _has(run, "output window:0 lost"), "the loss", proc)
         # Each health.json written while the window is down (at least one: the outage lasts
         # longer than the 2.5 s of real time between two).
         seen: set = set()
         watch = lambda: seen.add(_health(run))  # noqa: E731
-        _wait(lambda: _has(run, "output window:0 reopen_failed"), "a failed reopen", proc, each=watch)
+        wait_for(lambda: _has(run, "output window:0 reopen_failed"), "a failed reopen", proc, each=watch)
         # The tour comes due with no X server: it must start on time all the same.
-        _wait(lambda: _has(run, "starting tour"), "the tour", proc, each=watch)
+        wait_for(lambda: _has(run, "starting tour"), "the tour", proc, each=watch)
         assert not _has(run, "output window:0 reopened")
         server, again = start_xvfb(SIZE_PX, SIZE_PX, number)
         assert again == display
-        _wait(lambda: _has(run, "output window:0 reopened"), "the reopen", proc, each=watch)
+        wait_for(lambda: _has(run, "output window:0 reopened"), "the reopen", proc, each=watch)
         assert proc.poll() is None
         deadline = time.monotonic() + 10
         while lit_after <= 1.0 and time.monotonic() < deadline and proc.poll() is None:
@@ -231,7 +219,7 @@ def test_with_the_x_server_gone_for_good_the_exhibit_plays_on_without_a_picture(
     # Long enough after the loss for the waits to reach their ceiling (0.5 + 1 + 2 + 4 + 8 s).
     proc = _exhibit(profile, run, env, "window", until=GONE_UNTIL)
     try:
-        _wait(lambda: _has(run, "output window:0 opened") and _has(run, "dome idle"), "the idle", proc)
+        wait_for(lambda: _has(run, "output window:0 opened") and _has(run, "dome idle"), "the idle", proc)
         time.sleep(0.5)
         kill_server(server)
         _, err = proc.communicate(timeout=120)

@@ -11,7 +11,6 @@ Xorg, dummy driver, xrandr, pygame or OpenGL fails instead of skipping.
 
 from __future__ import annotations
 
-import json
 import os
 import signal
 import subprocess
@@ -22,7 +21,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from tests.output.xhelpers import profile_file, start_xorg_dummy, stop_server, xrandr
+from tests.output.xhelpers import profile_file, read_events, start_xorg_dummy, stop_server, wait_for, xrandr
 
 pytestmark = pytest.mark.slow
 
@@ -32,23 +31,11 @@ SHOW = "thesis_example"
 AUTO_GO = "virtual://live?auto=standby&after_s=0"
 
 
-def _events(path: Path) -> list[dict]:
-    return [json.loads(line) for line in path.read_text().splitlines()] if path.exists() else []
-
 
 def _window(path: Path) -> list[dict]:
-    return [r for r in _events(path) if r["event"] == "output" and r["output"] == "window:1"
+    return [r for r in read_events(path) if r["event"] == "output" and r["output"] == "window:1"
             and r["status"] not in ("quality",)]
 
-
-def _wait(pred, what: str, proc: subprocess.Popen, timeout_s: float = 60.0) -> None:
-    deadline = time.monotonic() + timeout_s
-    while time.monotonic() < deadline:
-        if pred():
-            return
-        assert proc.poll() is None, f"play ended while waiting for {what}: {proc.communicate()[1]}"
-        time.sleep(0.05)
-    raise AssertionError(f"timed out waiting for {what}")
 
 
 def _root(display: str) -> np.ndarray:
@@ -77,19 +64,19 @@ def test_the_dome_screen_turned_off_and_on_closes_and_reopens_the_window_on_it(t
                                  "--controller", AUTO_GO, "--output", "window:1", "--events", str(events),
                                  "--max-seconds", "90"],
                                 env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-        _wait(lambda: any(r.get("to") == "flying" for r in _events(events)), "the flight", proc)
+        wait_for(lambda: any(r.get("to") == "flying" for r in read_events(events)), "the flight", proc)
         time.sleep(1.0)
         before = _root(display)
         xrandr(display, "--output", "DUMMY1", "--off")
-        _wait(lambda: any(r["status"] == "lost" for r in _window(events)), "the loss", proc, 10)
-        _wait(lambda: any(r["status"] == "reopen_failed" for r in _window(events)), "a failed reopen", proc)
+        wait_for(lambda: any(r["status"] == "lost" for r in _window(events)), "the loss", proc, 10)
+        wait_for(lambda: any(r["status"] == "reopen_failed" for r in _window(events)), "a failed reopen", proc)
         during = _root(display)
         xrandr(display, "--output", "DUMMY1", "--mode", "128x128", "--right-of", "DUMMY0")
-        _wait(lambda: _window(events)[-1]["status"] == "reopened", "the reopen", proc)
+        wait_for(lambda: _window(events)[-1]["status"] == "reopened", "the reopen", proc)
         time.sleep(1.5)
         after = _root(display)
         xrandr(display, "--output", "DUMMY1", "--mode", "160x120")
-        _wait(lambda: sum(r["status"] == "reopened" for r in _window(events)) == 2, "the reopen at 160x120", proc)
+        wait_for(lambda: sum(r["status"] == "reopened" for r in _window(events)) == 2, "the reopen at 160x120", proc)
         time.sleep(1.0)
         monitors = xrandr(display, "--listmonitors")
         proc.send_signal(signal.SIGINT)
@@ -129,6 +116,6 @@ def test_the_dome_screen_turned_off_and_on_closes_and_reopens_the_window_on_it(t
         assert picture[:, :128].max() == 0
         assert picture[:, 128:].mean() > 1.0                             # lit: the dome's picture
     # The show never stopped: flying on through both faults until the operator's interrupt.
-    log = _events(events)
+    log = read_events(events)
     assert [r["to"] for r in log if r["event"] == "state"][:2] == ["standby", "flying"]
     assert proc.returncode == 130, err

@@ -10,7 +10,6 @@ Under CI=true a missing Xvfb, pygame or OpenGL fails instead of skipping.
 
 from __future__ import annotations
 
-import json
 import os
 import subprocess
 import sys
@@ -26,8 +25,10 @@ from tests.output.xhelpers import (
     kill_server,
     profile_file,
     quiet_display_number,
+    read_events,
     start_xvfb,
     stop_server,
+    wait_for,
 )
 
 pytestmark = pytest.mark.slow
@@ -46,22 +47,9 @@ def profile(tmp_path_factory) -> Path:
     return profile_file(tmp_path_factory.mktemp("profile"), SIZE_PX, FPS, outlives_x=True)
 
 
-def _events(path: Path) -> list[dict]:
-    return [json.loads(line) for line in path.read_text().splitlines()] if path.exists() else []
-
 
 def _has(path: Path, pred) -> bool:
-    return any(pred(r) for r in _events(path))
-
-
-def _wait(pred, what: str, proc: subprocess.Popen, timeout_s: float = 120.0) -> None:
-    deadline = time.monotonic() + timeout_s
-    while time.monotonic() < deadline:
-        if pred():
-            return
-        assert proc.poll() is None, f"play ended while waiting for {what}: {proc.communicate()[1]}"
-        time.sleep(0.05)
-    raise AssertionError(f"timed out waiting for {what}")
+    return any(pred(r) for r in read_events(path))
 
 
 def _states(log: list[dict]) -> list[tuple]:
@@ -98,23 +86,23 @@ def test_the_x_server_dying_mid_show_and_coming_back_leaves_the_show_going(profi
                              *[a for n in wanted for a in ("--screenshot", f"{n}:{shots / f'{n}.png'}")]],
                             env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
-        _wait(lambda: _has(events, lambda r: r.get("to") == "flying"), "the flight", proc)
+        wait_for(lambda: _has(events, lambda r: r.get("to") == "flying"), "the flight", proc, 120)
         time.sleep(1.0)
         kill_server(server)
-        _wait(lambda: _has(events, lambda r: r.get("status") == "lost"), "the loss", proc, 60)
+        wait_for(lambda: _has(events, lambda r: r.get("status") == "lost"), "the loss", proc, 60)
         # The display is gone: reopening fails, with backoff, and the show goes on.
-        _wait(lambda: _has(events, lambda r: r.get("status") == "reopen_failed"), "a failed reopen", proc, 60)
+        wait_for(lambda: _has(events, lambda r: r.get("status") == "reopen_failed"), "a failed reopen", proc, 60)
         server, again = start_xvfb(SIZE_PX, SIZE_PX, number)
         assert again == display
-        _wait(lambda: _has(events, lambda r: r.get("status") == "reopened"), "the reopen", proc, 60)
+        wait_for(lambda: _has(events, lambda r: r.get("status") == "reopened"), "the reopen", proc, 60)
         _, err = proc.communicate(timeout=400)
     finally:
         if proc.poll() is None:
             proc.kill()
         stop_server(server, number)
     assert proc.returncode == 0, err                       # the show ran to its end
-    log = _events(events)
-    assert _states(log) == _states(_events(reference))     # the same cues, in the same order
+    log = read_events(events)
+    assert _states(log) == _states(read_events(reference))     # the same cues, in the same order
     assert _states(log)[-1][0] == "finished"
     window = _window(log)
     statuses = [r["status"] for r in window]
@@ -180,7 +168,7 @@ def test_with_the_x_server_gone_for_good_the_show_goes_on_headless_untilstop_ser
                              "--events", str(events), "--max-seconds", "12"],
                             env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
-        _wait(lambda: _has(events, lambda r: r.get("to") == "flying"), "the flight", proc)
+        wait_for(lambda: _has(events, lambda r: r.get("to") == "flying"), "the flight", proc, 120)
         time.sleep(0.5)
         kill_server(server)
         _, err = proc.communicate(timeout=120)
@@ -188,7 +176,7 @@ def test_with_the_x_server_gone_for_good_the_show_goes_on_headless_untilstop_ser
         if proc.poll() is None:
             proc.kill()
         stop_server(server, number)
-    log = _events(events)
+    log = read_events(events)
     window = _window(log)
     statuses = [r["status"] for r in window]
     assert statuses[:2] == ["opened", "lost"] and set(statuses[2:]) == {"reopen_failed"}, statuses

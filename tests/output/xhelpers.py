@@ -8,11 +8,13 @@ Under CI=true a missing Xvfb or libX11 fails the test instead of skipping it.
 from __future__ import annotations
 
 import ctypes
+import json
 import os
 import shutil
 import signal
 import subprocess
 import sys
+import time
 from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
@@ -34,18 +36,43 @@ def start_xvfb(width_px: int, height_px: int, number: int | None = None) -> tupl
     first free one), ready to take clients; returns the process and its display name (":N")."""
     binary = shutil.which("Xvfb")
     need(binary is not None, "Xvfb is not installed (apt-get install xvfb, or ./dev setup)")
-    read_fd, write_fd = os.pipe()
     where = [] if number is None else [f":{number}"]
-    proc = subprocess.Popen([binary, *where, "-displayfd", str(write_fd), "-screen", "0",
-                             f"{width_px}x{height_px}x24", "-nolisten", "tcp"],
-                            pass_fds=(write_fd,), stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    return _start_server("Xvfb", [binary, *where, "-screen", "0", f"{width_px}x{height_px}x24",
+                                  "-nolisten", "tcp"])
+
+
+def _start_server(name: str, command: list[str]) -> tuple[subprocess.Popen, str]:
+    """Start X server ``command`` with ``-displayfd`` added; once it takes clients, the
+    process and its display name (":N")."""
+    read_fd, write_fd = os.pipe()
+    proc = subprocess.Popen([*command, "-displayfd", str(write_fd)], pass_fds=(write_fd,),
+                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
     os.close(write_fd)
     with os.fdopen(read_fd) as pipe:
         got = pipe.readline().strip()     # written once the server takes clients
     if not got:
         proc.kill()
-        raise RuntimeError(f"Xvfb did not start: {proc.stderr.read().decode(errors='replace')}")
+        raise RuntimeError(f"{name} did not start: {proc.stderr.read().decode(errors='replace')[-2000:]}")
     return proc, f":{got}"
+
+
+def read_events(path: Path) -> list[dict]:
+    """The JSON lines of an ``--events`` file (none yet: empty)."""
+    return [json.loads(line) for line in path.read_text().splitlines()] if path.exists() else []
+
+
+def wait_for(pred, what: str, proc: subprocess.Popen, timeout_s: float = 60.0, each=None) -> None:
+    """Until ``pred()`` (an AssertionError after ``timeout_s`` or when ``proc`` ends first);
+    ``each()`` is called at every look (to watch something meanwhile)."""
+    deadline = time.monotonic() + timeout_s
+    while time.monotonic() < deadline:
+        if each is not None:
+            each()
+        if pred():
+            return
+        assert proc.poll() is None, f"the process ended while waiting for {what}: {proc.communicate()[1]}"
+        time.sleep(0.05)
+    raise AssertionError(f"timed out waiting for {what}")
 
 
 def quiet_display_number() -> int:
@@ -242,15 +269,6 @@ def start_xorg_dummy(folder: Path, modes_px: list[tuple[int, int]], virtual_px: 
     config.write_text(_XORG_CONF.format(modelines="".join(modeline(*m) for m in modes_px),
                                         virtual=f"{virtual_px[0]} {virtual_px[1]}"))
     (folder / "xorg.conf.d").mkdir(exist_ok=True)
-    read_fd, write_fd = os.pipe()
-    proc = subprocess.Popen([binary, "-config", str(config), "-configdir", str(folder / "xorg.conf.d"),
-                             "-displayfd", str(write_fd), "-noreset", "-nolisten", "tcp", "-br",
-                             "-logfile", str(folder / "Xorg.log"), "-novtswitch", "-sharevts"],
-                            pass_fds=(write_fd,), stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
-    os.close(write_fd)
-    with os.fdopen(read_fd) as pipe:
-        got = pipe.readline().strip()
-    if not got:
-        proc.kill()
-        raise RuntimeError(f"Xorg did not start: {proc.stderr.read().decode(errors='replace')[-2000:]}")
-    return proc, f":{got}"
+    return _start_server("Xorg", [binary, "-config", str(config), "-configdir", str(folder / "xorg.conf.d"),
+                                  "-noreset", "-nolisten", "tcp", "-br", "-logfile", str(folder / "Xorg.log"),
+                                  "-novtswitch", "-sharevts"])
