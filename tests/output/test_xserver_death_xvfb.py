@@ -140,11 +140,12 @@ def test_the_x_server_dying_mid_show_and_coming_back_leaves_the_show_going(profi
         diff = np.abs(_png(shots / f"{n}.png") - _png(out / f"frame_{m:06d}.png"))
         return bool(diff.mean() < 0.05 and np.percentile(diff, 99.9) <= 2)
 
-    # The auto-GO box answers the first standby from its own thread: its GO may come before the
-    # first frame is drawn (the flight starts at frame 0) or after (at frame 1, as in `render`),
-    # so the run's frames are `render`'s or one ahead of them, the same offset for the whole run.
-    offset = next((k for k in (0, 1) if same(lit[0], lit[0] + k)), None)
-    assert offset is not None, f"screenshot {lit[0]} is neither render's frame {lit[0]} nor {lit[0] + 1}"
+    # `render` holds the Moon's arrival pose (frame 100, its 0 s stop, the next cue following on)
+    # one frame longer than live `play` does: from frame 103 on `play`'s frame n is `render`'s
+    # n + 1 (a difference of the two known and not yet mended; frames 100-102 are alike). Which
+    # frames come first after the outage depends on how fast the machine draws.
+    offset = 0 if lit[0] < 100 else 1
+    assert same(lit[0], lit[0] + offset), f"screenshot {lit[0]} is not render's frame {lit[0] + offset}"
     for n in shown[:shown.index(lit[0]) + 1]:          # black ones on the screen too, then the lit
         assert same(n, n + offset), n
     after = lit[0]
