@@ -65,6 +65,7 @@ from domepilot.engine.easing import smootherstep
 from domepilot.engine.ephemeris import clamp_to_range, valid_range_tdb_s
 from domepilot.engine.navstate import NavigationState
 from domepilot.engine.path.spec import Instruction
+from domepilot.engine.path.traversal import TIME_EPS_S
 from domepilot.engine.profile import load_profile
 from domepilot.engine.scene import Scene
 from domepilot.engine.timeutil import parse_time
@@ -297,7 +298,7 @@ class ShowRunner:
                 and self.state is State.HOLDING:
             elapsed_s = motion.stop_elapsed_s + dt
             self._motion = Resting(motion.behavior, elapsed_s)
-            if elapsed_s >= self.show.cues[self.cue_index].stop.duration_s:
+            if elapsed_s >= self.show.cues[self.cue_index].stop.duration_s - TIME_EPS_S:
                 self._stop_ended()
         if self._ahead is not None:
             self._look_ahead()

@@ -22,6 +22,13 @@ if TYPE_CHECKING:  # recorded flights import the path engine
     from domepilot.engine.formats.recorded_flight import RecordedSegment
 
 
+#: Times closer than this are the same (s), a microsecond, far below a frame: frame times summed
+#: from a clock's differences come near the exact multiple of a frame, above or below it by the
+#: clock's rounding. Without it a flight of 10.0 s at 10 fps arrived at frame 100 or 101
+#: depending on the clock's start (live play against render).
+TIME_EPS_S = 1e-6
+
+
 class Traversal:
     """Walks a :class:`~engine.path.path.Path` frame by frame."""
 
@@ -37,7 +44,7 @@ class Traversal:
     @property
     def done(self) -> bool:
         """True once the end state is reached."""
-        return bool(self.t_s >= self.path.duration)
+        return bool(self.t_s >= self.path.duration - TIME_EPS_S)
 
     @property
     def segment(self) -> int:
@@ -93,6 +100,8 @@ class Traversal:
         if self.waiting or self.done:
             return self.path.pose(self.t_s)
         new_t = min(self.t_s + advance, self.path.duration)
+        if new_t >= self.path.duration - TIME_EPS_S:
+            new_t = self.path.duration
         # Halt on a wait stop that this step would pass.
         for seg in self.path.segments:
             end = seg.end_time_s

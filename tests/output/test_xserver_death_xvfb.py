@@ -140,18 +140,14 @@ def test_the_x_server_dying_mid_show_and_coming_back_leaves_the_show_going(profi
         diff = np.abs(_png(shots / f"{n}.png") - _png(out / f"frame_{m:06d}.png"))
         return bool(diff.mean() < 0.05 and np.percentile(diff, 99.9) <= 2)
 
-    # `render` holds the Moon's arrival pose (frame 100, its 0 s stop, the next cue following on)
-    # one frame longer than live `play` does: from frame 103 on `play`'s frame n is `render`'s
-    # n + 1 (a difference of the two known and not yet mended; frames 100-102 are alike). Which
-    # frames come first after the outage depends on how fast the machine draws.
-    offset = 0 if lit[0] < 100 else 1
-    assert same(lit[0], lit[0] + offset), f"screenshot {lit[0]} is not render's frame {lit[0] + offset}"
+    # Past frame 100 too (the Moon's arrival, the next cue following on at once): a flight's end
+    # no longer depends on the clock's start (engine.path.traversal.TIME_EPS_S).
     for n in shown[:shown.index(lit[0]) + 1]:          # black ones on the screen too, then the lit
-        assert same(n, n + offset), n
+        assert same(n, n), n
     after = lit[0]
     screen = _png(shots / f"{after}.png")
-    diff = np.abs(screen - _png(out / f"frame_{after + offset:06d}.png"))
-    assert np.abs(screen - _png(out / f"frame_{after + offset + 2:06d}.png")).mean() > 5 * max(diff.mean(), 0.01)
+    diff = np.abs(screen - _png(out / f"frame_{after:06d}.png"))
+    assert np.abs(screen - _png(out / f"frame_{after + 2:06d}.png")).mean() > 5 * max(diff.mean(), 0.01)
     assert screen.mean() > 1.0
 
 
