@@ -194,20 +194,21 @@ class OutputLayer:
             if self._still is not None:
                 self._still.forget()
         self._log("lost", slot.spec, reason=str(exc), retry_in_s=round(slot.delay_s, 3))
-        self._log_x_errors(slot.spec)
         try:
             if part is not None:
                 part.close(**({} if slot.spec.kind == "window" else {"complete": True}))
         except Exception as close_exc:  # noqa: BLE001 - it is already gone; say so and go on
             self._log("close_failed", slot.spec, reason=str(close_exc))
 
-    def _log_x_errors(self, spec: OutputSpec) -> None:
-        """The X protocol errors survived since the last look (console.output.xlink), if any."""
-        if spec.kind == "window":
-            errors = xlink.take_errors()
-            if errors:
-                self._log("warning", spec, reason=f"{len(errors)} X protocol error(s) survived "
-                          f"(the request failed, the show went on): {'; '.join(errors[:5])}")
+    def _log_x_errors(self) -> None:
+        """The X protocol errors survived since the last frame (console.output.xlink), logged
+        against the window's output: once a frame, so that they are seen when they happen,
+        also while the window is up and well (a few microseconds where there are none)."""
+        errors = xlink.take_errors()
+        slot = next((s for s in self._slots if s.spec.kind == "window"), None) if errors else None
+        if slot is not None:
+            self._log("warning", slot.spec, reason=f"{len(errors)} X protocol error(s) survived "
+                      f"(the request failed, the show went on): {'; '.join(errors[:5])}")
 
     def _retry(self) -> None:
         now = self.clock()
@@ -225,7 +226,6 @@ class OutputLayer:
                     slot.retry_at_s = now + slot.delay_s
                     self._log("reopen_failed", slot.spec, reason=str(exc),
                               retry_in_s=round(slot.delay_s, 3))
-                self._log_x_errors(slot.spec)
 
     def _quality_changed(self, quality: float, previous: float, reason: str, busy_ms: float) -> None:
         slot = next((s for s in self._slots if s.spec.kind == "window"), None)
@@ -289,6 +289,7 @@ class OutputLayer:
                 window.poll()
             except OutputError as exc:
                 self._fault(slot, exc)
+        self._log_x_errors()
         self._index = index
         self._drawn = self._drawn_ctx = None
         self._have_image = False

@@ -159,7 +159,7 @@ class LiveWindow:
         self.x_note: str | None = None
         self._screens: xscreens.Screens | None = None
         self._screens_due_s = 0.0
-        self._x_window = 0                 # the window's X id, where its screen is watched
+        self._x_window = 0                 # the window's X id (0: none, or not on X11)
         #: Why a fullscreen window's screen is not watched (None where it is: xscreens).
         self.screens_note: str | None = None
 
@@ -207,11 +207,14 @@ class LiveWindow:
             # pygame warns (and goes on without it) where the driver offers no vsync.
             accepted = self.want_vsync and not any("vsync" in str(w.message) for w in caught)
             info = pg.display.get_wm_info()
+            self._x_window = int(info.get("window", 0))
             if self._xlink is not None:
-                self._xlink.window = int(info.get("window", 0))
-            if self.spec.fullscreen and pg.display.get_driver() == "x11":
-                self._screens, self.screens_note = xscreens.open_screens(_pointer(info.get("display")))
-                self._x_window = int(info.get("window", 0))
+                self._xlink.window = self._x_window
+            if self.spec.fullscreen:
+                if pg.display.get_driver() == "x11":
+                    self._screens, self.screens_note = xscreens.open_screens(_pointer(info.get("display")))
+                else:
+                    self.screens_note = f"SDL's video driver is {pg.display.get_driver()}, not x11"
             pg.display.set_caption(self.title)
             pg.mouse.set_visible(not self.spec.fullscreen)
             import moderngl

@@ -37,10 +37,8 @@ def _arrivals(tmp_path, start_s: float, fps: float) -> list[int]:
     clock = VirtualClock(start_s)
     runner = ShowRunner(show, Scene.default(at=show.time), clock=clock)
     runner.command("go")
-    frames = []
-    for index in range(int(25 * fps)):
+    for _ in range(int(25 * fps)):
         runner.tick()
-        frames.append(index)
         clock.advance(1.0 / fps)
     arrived = [r for r in runner.events.records if r["event"] in ("arrived", "stop-ended")]
     runner.close()
@@ -49,7 +47,8 @@ def _arrivals(tmp_path, start_s: float, fps: float) -> list[int]:
 
 @pytest.mark.parametrize("fps", [10.0, 30.0, 60.0])
 def test_a_flight_ends_on_the_same_frame_whatever_the_clock_started_at(tmp_path, fps):
-    # 10 s, then the 0 s stop, then 5 s, then the 3 s stop: frames 10 fps, 15 fps, 18 fps in.
+    # The Moon reached at 10 s, its 0 s stop over at once, Mars at 15 s, its 3 s stop over at
+    # 18 s: those frame numbers, from every start.
     want = [round(10 * fps), round(10 * fps), round(15 * fps), round(18 * fps)]
     for start_s in (0.0, 14951.451281, 1e6 + 0.3):
         assert _arrivals(tmp_path, start_s, fps) == want, start_s
